@@ -1,0 +1,18 @@
+# Installs the build tree into a scratch prefix, then configures, builds and
+# runs tests/install (a consumer doing find_package(concord)). Used by ctest.
+file(REMOVE_RECURSE "${WORK_DIR}")
+set(prefix "${WORK_DIR}/prefix")
+if(NOT CONFIG)
+  set(CONFIG RelWithDebInfo)
+endif()
+macro(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "install test step failed (${rc}): ${ARGN}")
+  endif()
+endmacro()
+run(${CMAKE_COMMAND} --install "${CONCORD_BINARY_DIR}" --prefix "${prefix}" --config ${CONFIG})
+run(${CMAKE_COMMAND} -S "${CONSUMER_SOURCE_DIR}" -B "${WORK_DIR}/build"
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=${CONFIG})
+run(${CMAKE_COMMAND} --build "${WORK_DIR}/build" --config ${CONFIG})
+run("${WORK_DIR}/build/concord_consumer")

@@ -1,0 +1,85 @@
+#include "support/checkers.h"
+
+#include <Eigen/Eigenvalues>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace concord::testing {
+
+std::string DataPath(const std::string& relative) {
+  const std::filesystem::path p = std::filesystem::path(CONCORD_DATA_DIR) / relative;
+  if (!std::filesystem::exists(p)) {
+    ADD_FAILURE() << "public test data missing: " << p
+                  << " (configure with -DCONCORD_DATA_DIR=<path to shared/data>)";
+  }
+  return p.string();
+}
+
+std::string SourcePath(const std::string& relative) {
+  return (std::filesystem::path(CONCORD_SOURCE_DIR) / relative).string();
+}
+
+::testing::AssertionResult MatricesNear(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                                        const Eigen::Ref<const Eigen::MatrixXd>& b, double tol) {
+  if (a.rows() != b.rows() || a.cols() != b.cols()) {
+    return ::testing::AssertionFailure() << "sizes differ: " << a.rows() << "x" << a.cols() << " vs " << b.rows()
+                                         << "x" << b.cols();
+  }
+  const double err = (a - b).cwiseAbs().maxCoeff();
+  if (err <= tol) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "max |a-b| = " << err << " > " << tol << "\na =\n"
+                                       << a << "\nb =\n"
+                                       << b;
+}
+
+::testing::AssertionResult IsLaplacian(const Eigen::Ref<const Eigen::MatrixXd>& L, double tol) {
+  const Eigen::VectorXd row_sums = L * Eigen::VectorXd::Ones(L.cols());
+  if (row_sums.cwiseAbs().maxCoeff() > tol) {
+    return ::testing::AssertionFailure() << "L*1 != 0: max |L*1| = " << row_sums.cwiseAbs().maxCoeff();
+  }
+  for (Eigen::Index i = 0; i < L.rows(); ++i) {
+    for (Eigen::Index j = 0; j < L.cols(); ++j) {
+      if (i != j && L(i, j) > 0.0) {
+        return ::testing::AssertionFailure() << "off-diagonal L(" << i << "," << j << ") = " << L(i, j) << " > 0";
+      }
+    }
+  }
+  if (L.isApprox(L.transpose(), 0.0) && L.rows() > 0) {
+    const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(L).eigenvalues().minCoeff();
+    if (lmin < -tol) return ::testing::AssertionFailure() << "symmetric L not PSD: lambda_min = " << lmin;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+CommandOutput RunCommand(const std::string& command_line) {
+  static int counter = 0;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path();
+  const std::string stem = "concord_cmd_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const std::string out_path = (dir / (stem + ".out")).string();
+  const std::string err_path = (dir / (stem + ".err")).string();
+  const std::string full = command_line + " >" + out_path + " 2>" + err_path + " </dev/null";
+  const int raw = std::system(full.c_str());
+  CommandOutput result;
+  result.exit_code = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  auto slurp = [](const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  result.out = slurp(out_path);
+  result.err = slurp(err_path);
+  std::filesystem::remove(out_path);
+  std::filesystem::remove(err_path);
+  return result;
+}
+
+CommandOutput RunConcord(const std::string& arguments) {
+  return RunCommand(std::string("'") + CONCORD_TOOL + "' " + arguments);
+}
+
+}  // namespace concord::testing

@@ -1,0 +1,36 @@
+#pragma once
+// One checker per property, reused by every suite (STYLE.md item 16).
+// Each returns ::testing::AssertionResult with the numbers that failed.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <string>
+
+namespace concord::testing {
+
+// Path of a file in the public suites (../shared/data); fails the test with
+// a clear message when the folder is absent instead of passing silently.
+std::string DataPath(const std::string& relative);
+// Path of a file in the source tree.
+std::string SourcePath(const std::string& relative);
+
+// ‖a − b‖_max ≤ tol.
+::testing::AssertionResult MatricesNear(const Eigen::Ref<const Eigen::MatrixXd>& a,
+                                        const Eigen::Ref<const Eigen::MatrixXd>& b, double tol);
+
+// Laplacian properties: L·1 = 0 (to tol), off-diagonals ≤ 0, and for a
+// symmetric L: positive semidefinite.
+::testing::AssertionResult IsLaplacian(const Eigen::Ref<const Eigen::MatrixXd>& L, double tol);
+
+// Runs a command line, capturing stdout and stderr; returns the exit status.
+struct CommandOutput {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+CommandOutput RunCommand(const std::string& command_line);
+// Runs the built `concord` tool with the given arguments.
+CommandOutput RunConcord(const std::string& arguments);
+
+}  // namespace concord::testing
