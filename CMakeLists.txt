@@ -104,8 +104,7 @@ if(CONCORD_BUILD_TESTS)
   set_target_properties(concord_test_support PROPERTIES LINKER_LANGUAGE CXX)
   # Tests may reach private helpers as "design/src/internal/....h".
   target_include_directories(concord_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(concord_test_support PUBLIC concord::problems concord::design concord::online
-                        GTest::gtest concord_warnings)
+  target_link_libraries(concord_test_support PUBLIC Eigen3::Eigen GTest::gtest concord_warnings)
   target_compile_definitions(concord_test_support PUBLIC
     CONCORD_DATA_DIR="${CONCORD_DATA_DIR}"
     CONCORD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -122,8 +121,18 @@ if(CONCORD_BUILD_TESTS)
     string(REPLACE "/" "_" dir "${dir}")
     set(tgt concord_test_${dir}_${stem})
     add_executable(${tgt} ${src})
-    target_link_libraries(${tgt} PRIVATE concord_test_support GTest::gtest_main concord_yaml_cpp)
-    add_dependencies(${tgt} concord)
+    # A suite links the module it tests (tests/<module>/...), so one module's
+    # work in progress never stops another module's tests from building.
+    string(REGEX REPLACE "_.*$" "" module "${dir}")
+    if(module STREQUAL "tools")
+      set(module problems)
+    endif()
+    target_link_libraries(${tgt} PRIVATE concord_test_support GTest::gtest_main concord::${module}
+                          nlohmann_json::nlohmann_json)
+    file(READ "${src}" test_text)
+    if(module STREQUAL "problems" OR dir MATCHES "^tools" OR test_text MATCHES "RunConcord")
+      add_dependencies(${tgt} concord)  # these suites run the command-line tool
+    endif()
     gtest_discover_tests(${tgt} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endforeach()
 
