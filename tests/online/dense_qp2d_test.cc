@@ -1,0 +1,209 @@
+// The per-agent QP (6.24) solver against brute-force enumeration of active
+// sets: in two variables an optimum is u_nom, the projection onto one line,
+// or the intersection of two lines; the box sides count as lines. The
+// reference keeps the feasible candidate with the smallest objective.
+#include "concord/online/dense_qp2d.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <random>
+#include <vector>
+
+namespace concord::online {
+namespace {
+
+struct Instance {
+  Eigen::Vector2d u_nom;
+  Eigen::Vector2d box;
+  std::vector<Eigen::Vector2d> a;
+  std::vector<double> b;
+};
+
+// All half-planes including the four box sides.
+void AllRows(const Instance& q, double shift, std::vector<Eigen::Vector2d>& n, std::vector<double>& c) {
+  n = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+  c = {q.box.x(), q.box.x(), q.box.y(), q.box.y()};
+  for (std::size_t k = 0; k < q.a.size(); ++k) {
+    n.push_back(q.a[k]);
+    c.push_back(q.b[k] + shift * q.a[k].norm());
+  }
+}
+
+bool Feasible(const std::vector<Eigen::Vector2d>& n, const std::vector<double>& c, const Eigen::Vector2d& x,
+              double tol) {
+  for (std::size_t k = 0; k < n.size(); ++k) {
+    if (n[k].dot(x) - c[k] > tol * (1.0 + std::abs(c[k]) + n[k].norm() * x.norm())) return false;
+  }
+  return true;
+}
+
+// Brute force over active sets ∅, {i}, {i, j}.
+std::optional<Eigen::Vector2d> Enumerate(const Instance& q, double shift, double tol) {
+  std::vector<Eigen::Vector2d> n;
+  std::vector<double> c;
+  AllRows(q, shift, n, c);
+  std::optional<Eigen::Vector2d> best;
+  double best_f = std::numeric_limits<double>::infinity();
+  auto consider = [&](const Eigen::Vector2d& x) {
+    if (!x.allFinite() || !Feasible(n, c, x, tol)) return;
+    const double f = 0.5 * (x - q.u_nom).squaredNorm();
+    if (f < best_f) best_f = f, best = x;
+  };
+  consider(q.u_nom);
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    consider(q.u_nom - ((n[i].dot(q.u_nom) - c[i]) / n[i].squaredNorm()) * n[i]);
+    for (std::size_t j = i + 1; j < n.size(); ++j) {
+      Eigen::Matrix2d M;
+      M.row(0) = n[i].transpose();
+      M.row(1) = n[j].transpose();
+      if (std::abs(M.determinant()) < 1e-12 * n[i].norm() * n[j].norm()) continue;
+      consider(M.partialPivLu().solve(Eigen::Vector2d(c[i], c[j])));
+    }
+  }
+  return best;
+}
+
+// Smallest uniform slack s with a point of the box satisfying
+// â_kᵀu ≤ b̂_k + s: an LP in (u, s) whose optimum is a vertex (three active
+// constraints among the shifted half-planes and the box sides).
+double EnumerateMinimalSlack(const Instance& q) {
+  struct Row {
+    Eigen::Vector3d g;
+    double h;
+  };
+  std::vector<Row> rows = {
+      {{1, 0, 0}, q.box.x()}, {{-1, 0, 0}, q.box.x()}, {{0, 1, 0}, q.box.y()}, {{0, -1, 0}, q.box.y()}};
+  for (std::size_t k = 0; k < q.a.size(); ++k) {
+    const double nk = q.a[k].norm();
+    rows.push_back({{q.a[k].x() / nk, q.a[k].y() / nk, -1.0}, q.b[k] / nk});
+  }
+  double best = std::numeric_limits<double>::infinity();
+  const std::size_t r = rows.size();
+  for (std::size_t i = 0; i < r; ++i)
+    for (std::size_t j = i + 1; j < r; ++j)
+      for (std::size_t k = j + 1; k < r; ++k) {
+        Eigen::Matrix3d M;
+        M << rows[i].g.transpose(), rows[j].g.transpose(), rows[k].g.transpose();
+        if (std::abs(M.determinant()) < 1e-12) continue;
+        const Eigen::Vector3d z = M.partialPivLu().solve(Eigen::Vector3d(rows[i].h, rows[j].h, rows[k].h));
+        bool ok = true;
+        for (const Row& row : rows) ok = ok && row.g.dot(z) <= row.h + 1e-11;
+        if (ok) best = std::min(best, z.z());
+      }
+  return best;
+}
+
+Instance RandomInstance(std::mt19937_64& rng, int max_rows) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Instance q;
+  q.u_nom = {6 * u01(rng) - 3, 6 * u01(rng) - 3};
+  q.box = {0.3 + 2 * u01(rng), 0.3 + 2 * u01(rng)};
+  const int m = static_cast<int>(u01(rng) * (max_rows + 1));
+  for (int k = 0; k < m; ++k) {
+    const double ang = 2 * M_PI * u01(rng);
+    const double len = 0.05 + 3 * u01(rng);
+    q.a.emplace_back(len * std::cos(ang), len * std::sin(ang));
+    q.b.push_back(len * (2.3 * u01(rng) - 0.7));  // offset in [−0.7, 1.6] along the unit normal
+  }
+  return q;
+}
+
+TEST(DenseQp2d, MatchesEnumerationOnRandomQps) {
+  std::mt19937_64 rng(20261213);
+  int feasible = 0, infeasible = 0, checked_slack = 0;
+  for (int trial = 0; trial < 6000; ++trial) {
+    const Instance q = RandomInstance(rng, 30);
+    const DenseQp2dResult r = SolveDenseQp2d(q.u_nom, q.a, q.b, q.box);
+    const auto ref = Enumerate(q, 0.0, 1e-11);
+    ASSERT_EQ(ref.has_value(), r.status == Status::kSolved) << "trial " << trial << " m=" << q.a.size();
+    if (ref) {
+      ++feasible;
+      const double f = 0.5 * (r.u - q.u_nom).squaredNorm();
+      const double f_ref = 0.5 * (*ref - q.u_nom).squaredNorm();
+      EXPECT_LE(std::abs(f - f_ref), 1e-12 * (1.0 + f_ref)) << "trial " << trial;
+      EXPECT_LE((r.u - *ref).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + ref->norm())) << "trial " << trial;
+      EXPECT_LE(r.kkt_residual, 1e-12 * (1.0 + q.u_nom.norm())) << "trial " << trial;
+      EXPECT_LE(r.max_violation, 1e-12 * (1.0 + q.u_nom.norm())) << "trial " << trial;
+      EXPECT_FALSE(r.fell_back);
+    } else {
+      ++infeasible;
+      EXPECT_EQ(r.status, Status::kPrimalInfeasible);
+      EXPECT_TRUE(r.fell_back);
+      EXPECT_GT(r.slack, 0.0);
+      // The box stays hard in the fallback.
+      EXPECT_LE(r.u.cwiseAbs().x(), q.box.x());
+      EXPECT_LE(r.u.cwiseAbs().y(), q.box.y());
+      if (q.a.size() <= 16) {
+        ++checked_slack;
+        const double s_ref = EnumerateMinimalSlack(q);
+        EXPECT_NEAR(r.slack, s_ref, 1e-11 * (1.0 + s_ref)) << "trial " << trial;
+        // Every shifted half-plane holds at the returned point.
+        for (std::size_t k = 0; k < q.a.size(); ++k) {
+          EXPECT_LE(q.a[k].dot(r.u) - q.b[k], r.slack * q.a[k].norm() + 1e-11) << "trial " << trial;
+        }
+      }
+    }
+  }
+  // Both classes must be well represented, else the test proves little.
+  std::printf("feasible %d infeasible %d slack-checked %d\n", feasible, infeasible, checked_slack);
+  EXPECT_GT(feasible, 1500);
+  EXPECT_GT(infeasible, 1500);
+  EXPECT_GT(checked_slack, 300);
+}
+
+TEST(DenseQp2d, UnconstrainedAndBoxOnly) {
+  const std::vector<Eigen::Vector2d> a;
+  const std::vector<double> b;
+  auto r = SolveDenseQp2d({0.3, -0.2}, a, b, {1.0, 1.0});
+  EXPECT_EQ(r.status, Status::kSolved);
+  EXPECT_EQ(r.num_active, 0);
+  EXPECT_EQ(r.u, Eigen::Vector2d(0.3, -0.2));
+  r = SolveDenseQp2d({3.0, -2.0}, a, b, {1.0, 0.5});
+  EXPECT_EQ(r.status, Status::kSolved);
+  EXPECT_EQ(r.u, Eigen::Vector2d(1.0, -0.5));
+  EXPECT_EQ(r.num_active, 2);
+  EXPECT_EQ(r.kkt_residual, 0.0);
+}
+
+TEST(DenseQp2d, SingleHalfPlaneIsAProjection) {
+  // u_x + u_y ≤ 1 from u_nom = (1, 1): projection (0.5, 0.5), λ = 0.5.
+  const std::vector<Eigen::Vector2d> a = {{1.0, 1.0}};
+  const std::vector<double> b = {1.0};
+  const auto r = SolveDenseQp2d({1.0, 1.0}, a, b, {5.0, 5.0});
+  EXPECT_EQ(r.status, Status::kSolved);
+  EXPECT_NEAR(r.u.x(), 0.5, 1e-16);
+  EXPECT_NEAR(r.u.y(), 0.5, 1e-16);
+  EXPECT_EQ(r.active[0], 0);
+}
+
+TEST(DenseQp2d, InfeasibleFallbackIsTheMinimalSlackPoint) {
+  // u_x ≥ 1 and u_x ≤ −1 (normals ±x): s* = 1, point u_x = 0, u_y = u_nom_y.
+  const std::vector<Eigen::Vector2d> a = {{-1.0, 0.0}, {1.0, 0.0}};
+  const std::vector<double> b = {-1.0, -1.0};
+  const auto r = SolveDenseQp2d({0.4, 0.3}, a, b, {2.0, 2.0});
+  EXPECT_EQ(r.status, Status::kPrimalInfeasible);
+  EXPECT_TRUE(r.fell_back);
+  EXPECT_NEAR(r.slack, 1.0, 1e-12);
+  EXPECT_NEAR(r.u.x(), 0.0, 1e-12);
+  EXPECT_NEAR(r.u.y(), 0.3, 1e-12);
+  EXPECT_NEAR(r.max_violation, 1.0, 1e-12);
+}
+
+TEST(DenseQp2d, InvalidInputIsFlaggedAndSafe) {
+  const std::vector<Eigen::Vector2d> a = {{1.0, 0.0}};
+  const std::vector<double> b = {std::nan("")};
+  const auto r = SolveDenseQp2d({3.0, 0.0}, a, b, {1.0, 1.0});
+  EXPECT_EQ(r.status, Status::kInvalidInput);
+  EXPECT_EQ(r.u, Eigen::Vector2d(1.0, 0.0));
+  const auto r2 = SolveDenseQp2d({std::nan(""), 0.0}, {}, {}, {1.0, 1.0});
+  EXPECT_EQ(r2.status, Status::kInvalidInput);
+  EXPECT_EQ(r2.u, Eigen::Vector2d::Zero());
+}
+
+}  // namespace
+}  // namespace concord::online
