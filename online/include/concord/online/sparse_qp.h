@@ -1,0 +1,117 @@
+#pragma once
+// A sparse convex QP solver whose linear algebra is SuiteSparse CHOLMOD:
+//
+//   minimise    ½ xᵀ P x + qᵀ x + r
+//   subject to  l ≤ A x ≤ u
+//
+// with P ⪰ 0 (n×n), A (m×n), l_i ∈ [−∞, ∞), u_i ∈ (−∞, ∞]; rows with
+// l_i = u_i are equalities. It is the form of the Maros–Mészáros set and of
+// the centralized ZBF-QP (6.19)–(6.21) over all 2N inputs.
+//
+// Method: Mehrotra predictor–corrector primal–dual interior point on
+//   minimise ½xᵀPx + qᵀx  s.t.  A_E x = b,  G x + s = h,  s ≥ 0,
+// G stacking +a_i for finite u_i and −a_i for finite l_i. Each Newton step
+// solves the reduced quasidefinite system
+//   [P + Gᵀ W G + ρI   A_Eᵀ] [dx]   [r₁]
+//   [A_E               −δI ] [dy] = [r₂],   W = diag(z/s),
+// factorised by CHOLMOD (supernodal LLᵀ when there are no equalities,
+// simplicial LDLᵀ otherwise) with iterative refinement against the
+// unregularised system. The symbolic analysis is kept while the sparsity
+// patterns of P and A do not change, so a trajectory of QPs with the same
+// pattern (the ZBF-QP with unchanged neighbour sets) pays for it once.
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "concord/models/status.h"
+
+namespace concord::online {
+
+namespace internal {
+class CholmodFactor;
+}
+
+struct SparseQpProblem {
+  Eigen::SparseMatrix<double> P;  // n×n, symmetric PSD; only the upper triangle (incl. diagonal) is read
+  Eigen::VectorXd q;              // n
+  double r = 0.0;                 // constant term of the objective
+  Eigen::SparseMatrix<double> A;  // m×n
+  Eigen::VectorXd l, u;           // m each, l ≤ u; ±infinity for no bound
+};
+
+struct SparseQpOptions {
+  // Stop (kSolved) when, all in the ∞-norm,
+  //   ‖Px + q + Aᵀy‖ ≤ tolerance·(1 + max(‖Px‖, ‖q‖, ‖Aᵀy‖)),
+  //   ‖primal residual‖ ≤ tolerance·(1 + max(‖Ax‖, ‖bounds‖)),
+  //   sᵀz ≤ tolerance·(1 + |objective|)   (dimensionless, relative).
+  double tolerance = 1e-9;
+  int max_iterations = 200;
+  // Static regularisation of the reduced system (ρ on the primal block, δ on
+  // the equality block), removed again by iterative refinement. Units of P.
+  double primal_regularization = 1e-8;
+  double dual_regularization = 1e-8;
+  // At most this many refinement steps per solve; stop when the unregularised
+  // residual ‖r‖∞ ≤ refinement_tolerance·(1 + ‖rhs‖∞).
+  int max_refinement_steps = 20;
+  double refinement_tolerance = 1e-14;
+  // Fraction of the step to the boundary of s ≥ 0, z ≥ 0 taken each iteration.
+  double step_fraction = 0.99;
+  // Declare primal (dual) infeasibility when a certificate with relative
+  // residual ≤ this is found in the iterates (dimensionless).
+  double infeasibility_tolerance = 1e-9;
+  // Warm start: slacks and multipliers are lifted to at least this times
+  // (1 + their ∞-norm) so the start is interior (dimensionless).
+  double warm_start_interior_margin = 1e-3;
+};
+
+// Start point for Solve(): x (n) and the row multipliers y (m) of a previous
+// solution, e.g. the last control step.
+struct SparseQpWarmStart {
+  Eigen::VectorXd x;
+  Eigen::VectorXd y;
+};
+
+struct SparseQpResult {
+  Status status = Status::kNumericalFailure;
+  Eigen::VectorXd x;  // n
+  // Row multipliers: Px + q + Aᵀy = 0 at the optimum; y_i > 0 where row i is
+  // at u_i, y_i < 0 where it is at l_i.
+  Eigen::VectorXd y;
+  double objective = 0.0;
+  int iterations = 0;
+  double primal_residual = 0.0;  // max violation of l ≤ Ax ≤ u (absolute)
+  double dual_residual = 0.0;    // ‖Px + q + Aᵀy‖∞ (absolute)
+  double gap = 0.0;              // sᵀz
+  double setup_time_s = 0.0;     // pattern and symbolic analysis (0 when reused)
+  double solve_time_s = 0.0;
+  bool analysis_reused = false;
+  double factor_nonzeros = 0.0;
+  std::string message;
+  std::string Summary() const;
+};
+
+class SparseQpSolver {
+ public:
+  explicit SparseQpSolver(SparseQpOptions options = {});
+  ~SparseQpSolver();
+  SparseQpSolver(const SparseQpSolver&) = delete;
+  SparseQpSolver& operator=(const SparseQpSolver&) = delete;
+
+  // Solves the problem; invalid data (sizes, l > u, non-finite P, q, A) give
+  // kInvalidInput with the reason in `message`. Reuses the previous symbolic
+  // analysis when the patterns of P and A and the bound classes are unchanged.
+  SparseQpResult Solve(const SparseQpProblem& problem, const SparseQpWarmStart* warm = nullptr);
+
+  const SparseQpOptions& options() const { return options_; }
+
+ private:
+  struct Structure;
+  SparseQpOptions options_;
+  std::unique_ptr<Structure> s_;
+  std::unique_ptr<internal::CholmodFactor> factor_;
+};
+
+}  // namespace concord::online

@@ -1,0 +1,221 @@
+// The sparse (CHOLMOD) QP solver on the Maros–Mészáros subset in
+// ../shared/data/maros (objectives compared with optimal.tsv, read here) and
+// against the exact dense 2-D solver on small separable instances.
+#include "concord/online/sparse_qp.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "concord/online/dense_qp2d.h"
+#include "support/checkers.h"
+
+namespace concord::online {
+namespace {
+
+double ParseValue(const std::string& t) {
+  if (t == "inf" || t == "+inf") return std::numeric_limits<double>::infinity();
+  if (t == "-inf") return -std::numeric_limits<double>::infinity();
+  return std::stod(t);
+}
+
+// Reads "MMQP-text v1" (../shared/data/README.md).
+SparseQpProblem ReadMaros(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << path;
+  std::string line, key;
+  int n = 0, m = 0;
+  SparseQpProblem p;
+  std::vector<Eigen::Triplet<double>> tp, ta;
+  auto next = [&](std::istringstream& ss) {
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      ss = std::istringstream(line);
+      return true;
+    }
+    return false;
+  };
+  std::istringstream ss;
+  while (next(ss)) {
+    ss >> key;
+    int k = 0;
+    if (key == "n") {
+      ss >> n;
+    } else if (key == "m") {
+      ss >> m;
+    } else if (key == "r") {
+      std::string v;
+      ss >> v;
+      p.r = ParseValue(v);
+    } else if (key == "P" || key == "A") {
+      ss >> k;
+      for (int e = 0; e < k; ++e) {
+        next(ss);
+        int i, j;
+        std::string v;
+        ss >> i >> j >> v;
+        (key == "P" ? tp : ta).emplace_back(i, j, ParseValue(v));
+      }
+    } else if (key == "q" || key == "l" || key == "u") {
+      ss >> k;
+      Eigen::VectorXd v(k);
+      for (int e = 0; e < k; ++e) {
+        next(ss);
+        std::string t;
+        ss >> t;
+        v[e] = ParseValue(t);
+      }
+      (key == "q" ? p.q : key == "l" ? p.l : p.u) = v;
+    }
+  }
+  p.P.resize(n, n);
+  p.P.setFromTriplets(tp.begin(), tp.end());
+  p.A.resize(m, n);
+  p.A.setFromTriplets(ta.begin(), ta.end());
+  return p;
+}
+
+std::map<std::string, double> ReadOptimal() {
+  std::ifstream in(concord::testing::DataPath("maros/optimal.tsv"));
+  std::string line;
+  std::getline(in, line);  // header
+  std::map<std::string, double> opt;
+  while (std::getline(in, line)) {
+    std::istringstream ss(line);
+    std::string name;
+    double n, m, nnzp, nnza, neq, obj;
+    ss >> name >> n >> m >> nnzp >> nnza >> neq >> obj;
+    opt[name] = obj;
+  }
+  return opt;
+}
+
+class MarosTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MarosTest, ObjectiveAndFeasibility) {
+  const std::string name = GetParam();
+  const auto opt = ReadOptimal();
+  ASSERT_EQ(opt.size(), 20u) << "optimal.tsv should list the 20 instances";
+  ASSERT_TRUE(opt.count(name)) << name;
+  const SparseQpProblem p = ReadMaros(concord::testing::DataPath("maros/" + name + ".qp"));
+  SparseQpSolver solver;
+  const SparseQpResult r = solver.Solve(p);
+  std::printf("%-10s %s\n", name.c_str(), r.Summary().c_str());
+  EXPECT_EQ(r.status, Status::kSolved) << r.message;
+  const double ref = opt.at(name);
+  EXPECT_LE(std::abs(r.objective - ref), 1e-6 * std::max(1.0, std::abs(ref)))
+      << name << ": objective " << r.objective << " vs " << ref;
+  EXPECT_LE(r.primal_residual, 1e-8 * (1.0 + p.u.cwiseAbs().cwiseMin(1e20).maxCoeff())) << name;
+}
+
+INSTANTIATE_TEST_SUITE_P(MarosMeszaros, MarosTest,
+                         ::testing::Values("HS21", "HS35", "HS35MOD", "HS51", "HS52", "HS53", "HS76", "HS118",
+                                           "GENHS28", "QAFIRO", "QADLITTL", "DUALC1", "CVXQP1_S", "QPCBLEND",
+                                           "QSHARE1B", "AUG3DC", "TAME", "ZECEVIC2", "DUAL1", "LOTSCHD"));
+
+// N independent 2-D QPs stacked into one sparse QP (block-diagonal P = I,
+// each agent's half-planes on its own two columns) must reproduce the exact
+// dense solutions.
+TEST(SparseQp, StackedSeparableQpsMatchDenseSolver) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const int N = 40;
+  SparseQpProblem p;
+  p.P.resize(2 * N, 2 * N);
+  p.P.setIdentity();
+  p.q.resize(2 * N);
+  std::vector<Eigen::Triplet<double>> ta;
+  std::vector<double> l, u;
+  std::vector<Eigen::Vector2d> dense;
+  int row = 0;
+  for (int i = 0; i < N; ++i) {
+    const Eigen::Vector2d un(4 * u01(rng) - 2, 4 * u01(rng) - 2), box(1.0, 1.5);
+    std::vector<Eigen::Vector2d> a;
+    std::vector<double> bb;
+    for (int k = 0; k < 6; ++k) {
+      const double ang = 2 * M_PI * u01(rng);
+      a.emplace_back(std::cos(ang), std::sin(ang));
+      bb.push_back(1.2 * u01(rng));  // contains the origin: feasible
+      ta.emplace_back(row, 2 * i, a.back().x());
+      ta.emplace_back(row, 2 * i + 1, a.back().y());
+      l.push_back(-std::numeric_limits<double>::infinity());
+      u.push_back(bb.back());
+      ++row;
+    }
+    for (int c = 0; c < 2; ++c) {
+      ta.emplace_back(row++, 2 * i + c, 1.0);
+      l.push_back(-box[c]);
+      u.push_back(box[c]);
+    }
+    p.q.segment<2>(2 * i) = -un;
+    const auto r = SolveDenseQp2d(un, a, bb, box);
+    ASSERT_EQ(r.status, Status::kSolved);
+    dense.push_back(r.u);
+  }
+  p.A.resize(row, 2 * N);
+  p.A.setFromTriplets(ta.begin(), ta.end());
+  p.l = Eigen::Map<Eigen::VectorXd>(l.data(), row);
+  p.u = Eigen::Map<Eigen::VectorXd>(u.data(), row);
+  SparseQpSolver solver;
+  const auto r = solver.Solve(p);
+  ASSERT_EQ(r.status, Status::kSolved) << r.Summary();
+  for (int i = 0; i < N; ++i) {
+    EXPECT_LE((r.x.segment<2>(2 * i) - dense[i]).lpNorm<Eigen::Infinity>(), 1e-7) << "agent " << i;
+  }
+  // The same problem again reuses the symbolic analysis and agrees.
+  SparseQpWarmStart warm{r.x, r.y};
+  const auto r2 = solver.Solve(p, &warm);
+  EXPECT_TRUE(r2.analysis_reused);
+  EXPECT_EQ(r2.status, Status::kSolved) << r2.Summary();
+  EXPECT_LE((r2.x - r.x).lpNorm<Eigen::Infinity>(), 1e-7);
+}
+
+TEST(SparseQp, DetectsPrimalInfeasibility) {
+  // x ≥ 1 and x ≤ −1.
+  SparseQpProblem p;
+  p.P.resize(1, 1);
+  p.P.insert(0, 0) = 1.0;
+  p.q = Eigen::VectorXd::Zero(1);
+  p.A.resize(2, 1);
+  p.A.insert(0, 0) = 1.0;
+  p.A.insert(1, 0) = 1.0;
+  p.l = Eigen::Vector2d(1.0, -std::numeric_limits<double>::infinity());
+  p.u = Eigen::Vector2d(std::numeric_limits<double>::infinity(), -1.0);
+  SparseQpSolver solver;
+  const auto r = solver.Solve(p);
+  EXPECT_EQ(r.status, Status::kPrimalInfeasible) << r.Summary();
+}
+
+TEST(SparseQp, DetectsDualInfeasibility) {
+  // minimise −x subject to x ≥ 0 (P = 0): unbounded.
+  SparseQpProblem p;
+  p.P.resize(1, 1);
+  p.q = -Eigen::VectorXd::Ones(1);
+  p.A.resize(1, 1);
+  p.A.insert(0, 0) = 1.0;
+  p.l = Eigen::VectorXd::Zero(1);
+  p.u = Eigen::VectorXd::Constant(1, std::numeric_limits<double>::infinity());
+  SparseQpSolver solver;
+  const auto r = solver.Solve(p);
+  EXPECT_EQ(r.status, Status::kDualInfeasible) << r.Summary();
+}
+
+TEST(SparseQp, RejectsBadSizes) {
+  SparseQpProblem p;
+  p.P.resize(2, 2);
+  p.q = Eigen::VectorXd::Zero(3);
+  SparseQpSolver solver;
+  const auto r = solver.Solve(p);
+  EXPECT_EQ(r.status, Status::kInvalidInput);
+  EXPECT_NE(r.message.find("q"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace concord::online
