@@ -1,0 +1,124 @@
+#pragma once
+// The in-house SDP solver: a log-det barrier path-following method whose
+// Newton/line-search engine is Ipopt.
+//
+// Problem (SDPA primal form, sdp_problem.h):
+//   minimise cᵀy  s.t.  F(y) = Σ y_i F_i − F_0 ⪰ 0;  dual: maximise F_0•X s.t. F_i•X = c_i, X ⪰ 0.
+//
+// Algorithm (both phases run the same path-following loop):
+//  * Centring. For a barrier parameter μ > 0, Ipopt minimises
+//      f_μ(y) = cᵀy − μ log det F(y) − μ log(R − tr F(y))
+//    (unconstrained NLP, exact gradient c_i − μ F_i•F⁻¹ + μ tr F_i / s and
+//    Hessian μ tr(F⁻¹F_iF⁻¹F_j) + μ trF_i trF_j / s², s = R − tr F(y)). A
+//    trial point outside the cone (Cholesky of a block fails) makes eval_f /
+//    eval_grad_f return false, so Ipopt cuts the step back. The trace bound
+//    R keeps f_μ bounded below when the primal feasible set is unbounded in
+//    directions of zero cost (e.g. gpp100, where every feasible X is
+//    singular); R = trace_bound_factor · max(1, tr F(y₀)), enlarged by
+//    trace_bound_growth whenever the bound gets active (s < 0.1 R).
+//  * Dual estimate. At the point y returned by Ipopt the solver computes the
+//    Newton step Δ = −H⁻¹∇f_μ (Cholesky of H, our own linear algebra) and
+//    X = μ (F⁻¹ − F⁻¹ (Σ Δ_i F_i) F⁻¹), which satisfies F_i•X = c_i up to
+//    rounding and the trace-bound term μ trF_i/s (a primal-dual "corrector"
+//    on top of Ipopt's centring). When that X is not positive semidefinite
+//    (poor centring) the estimate is X = μ F(y)⁻¹.
+//  * Barrier update (predictor). With the central-path tangent
+//    d = −H⁻¹c (dy/dμ = H⁻¹c/μ), the solver steps from y + Δ by β·d with
+//    β = min(1 − min_mu_ratio, step_fraction · α_max) (α_max: largest step to
+//    the boundary along d) and sets μ ← (1 − β) μ; Ipopt then re-centres.
+//  * Stop (phase II). When that X is PSD and err1, |err5|, err6 ≤ the targets.
+//  * Phase I. If F(0) is not positive definite, the same loop runs on
+//    minimise t s.t. F(y) + t I ⪰ 0 from (0, t₀) and stops at the first
+//    Ipopt iterate with t < 0 (a strictly feasible y). If the phase-I dual
+//    estimate X (X ⪰ 0, F_i•X ≈ 0, tr X = 1) reaches F_0•X > 0 with
+//    ‖(F_i•X)_i‖₂ ≤ infeasibility_tolerance · F_0•X, that X is returned as
+//    the proof of primal infeasibility.
+//  * Dual infeasibility. When the trace bound stays active at R =
+//    trace_bound_max_factor · max(1, tr F(y₀)), d = (y − y₀) normalised to
+//    cᵀd = −1 is returned if λ_min(Σ d_i F_i) ≥ −infeasibility_tolerance ·
+//    ‖Σ d_i F_i‖_F (Σ d_i F_i ⪰ 0 and cᵀd < 0 prove no X is feasible).
+//  * Status (never folded): kSolved only when err1, err3, |err5|, err6 ≤
+//    optimal_tolerance and err2, err4 ≤ cone_tolerance; kSolvedInaccurate
+//    when all six ≤ inaccurate_tolerance; else kIterationLimit /
+//    kNumericalFailure as the run ended.
+
+#include <Eigen/Core>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "concord/design/sdp_problem.h"
+#include "concord/models/status.h"
+
+namespace concord::design {
+
+struct SdpSolverOptions {
+  // Stop phase II when the corrected dual estimate is PSD and err1 ≤ this
+  // (relative dual feasibility).
+  double target_feasibility = 1e-8;
+  // ... and |err5| ≤ this and err6 ≤ this (relative duality gap).
+  double target_gap = 1e-8;
+  // kSolved only when err1, err3, |err5|, err6 ≤ this ...
+  double optimal_tolerance = 1e-7;
+  // ... and err2, err4 ≤ this.
+  double cone_tolerance = 1e-12;
+  // kSolvedInaccurate when all six DIMACS errors ≤ this (else a failure status).
+  double inaccurate_tolerance = 1e-3;
+  // Predictor: fraction of the step to the boundary along the tangent.
+  double step_fraction = 0.9;
+  // Smallest ratio μ_new / μ in one barrier update (largest reduction 1/this).
+  double min_mu_ratio = 0.01;
+  // Largest ratio μ_new / μ (used when the predictor step is short).
+  double max_mu_ratio = 0.5;
+  // Ipopt centring tolerance on ‖∇f_μ‖_∞ (absolute, Ipopt option `tol`):
+  // centring_tolerance · (1 + ‖c‖_∞).
+  double centring_tolerance = 1e-3;
+  // Ipopt iterations per centring.
+  int max_centring_iterations = 60;
+  // Barrier updates (outer iterations), over both phases.
+  int max_outer_iterations = 150;
+  // Ipopt iterations (Newton steps), over all centrings and both phases.
+  int max_newton_iterations = 800;
+  // Wall-clock limit in seconds (kIterationLimit when exceeded).
+  double time_limit_s = std::numeric_limits<double>::infinity();
+  // Trace bound R = factor · max(1, tr F(y₀)); grown by `growth` while active up to `max_factor`.
+  double trace_bound_factor = 1e4;
+  double trace_bound_growth = 1e4;
+  double trace_bound_max_factor = 1e12;
+  // Relative residual allowed in an infeasibility certificate (see above).
+  double infeasibility_tolerance = 1e-8;
+
+  // Throws std::invalid_argument naming the field when a value is out of range.
+  void Validate() const;
+};
+
+struct SdpResult {
+  Status status = Status::kNumericalFailure;
+  Eigen::VectorXd y;               // primal point (empty unless a point was found)
+  std::vector<Eigen::MatrixXd> Z;  // F(y), dense blocks (diagonal blocks as diagonal matrices)
+  std::vector<Eigen::MatrixXd> X;  // dual estimate, dense blocks
+  double primal_objective = std::numeric_limits<double>::quiet_NaN();  // cᵀy
+  double dual_objective = std::numeric_limits<double>::quiet_NaN();    // F_0 • X
+  DimacsErrors dimacs;                                                 // of (y, Z, X); all zero until computed
+  bool dimacs_valid = false;
+  int iterations = 0;         // Ipopt iterations (Newton steps), both phases
+  int phase1_iterations = 0;  // of which in phase I
+  int outer_iterations = 0;   // barrier-parameter updates, both phases
+  double mu = 0.0;            // final barrier parameter
+  double solve_time_s = 0.0;
+  int ipopt_status = 0;  // last Ipopt ApplicationReturnStatus (backend detail)
+  std::string ipopt_status_name;
+  // kPrimalInfeasible: X ⪰ 0 with tr X = 1, F_i•X ≈ 0, F_0•X > 0.
+  std::vector<Eigen::MatrixXd> primal_infeasibility_certificate;
+  // kDualInfeasible: d with Σ d_i F_i ⪰ 0 (to tolerance) and cᵀd = −1.
+  Eigen::VectorXd dual_infeasibility_certificate;
+  std::string message;
+  std::string Summary() const;
+};
+
+// Solves `problem` (validated first: throws std::invalid_argument on bad
+// sizes or indices). An infeasible or unbounded problem, or a failed solve,
+// is a status, never an exception.
+SdpResult SolveSdp(const SdpProblem& problem, const SdpSolverOptions& options = {});
+
+}  // namespace concord::design

@@ -1,0 +1,359 @@
+#include "concord/design/sdp_solver.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "internal/ipopt_barrier.h"
+#include "internal/sdp_barrier.h"
+
+namespace concord::design {
+namespace {
+
+using internal::IpoptCentring;
+using internal::SdpBarrier;
+using Blocks = std::vector<Eigen::MatrixXd>;
+using Clock = std::chrono::steady_clock;
+
+bool BlocksPsd(const Blocks& X) {
+  for (const Eigen::MatrixXd& B : X) {
+    Eigen::LLT<Eigen::MatrixXd> llt(B);
+    if (llt.info() != Eigen::Success) return false;
+  }
+  return true;
+}
+
+// Phase-I problem: variables (y, t), minimise t s.t. Σ y_i F_i + t I − F_0 ⪰ 0.
+SdpProblem PhaseOneProblem(const SdpProblem& p) {
+  SdpProblem q;
+  q.block_sizes = p.block_sizes;
+  const int m = p.num_variables();
+  q.c = Eigen::VectorXd::Zero(m + 1);
+  q.c(m) = 1.0;
+  q.F = p.F;
+  SdpMatrix I;
+  for (int b = 0; b < p.num_blocks(); ++b) {
+    for (int k = 0; k < std::abs(p.block_sizes[b]); ++k) I.entries.push_back({b, k, k, 1.0});
+  }
+  q.F.push_back(I);
+  return q;
+}
+
+enum class Exit { kTarget, kFeasibleFound, kPrimalInfeasible, kUnbounded, kIterationLimit, kFailure };
+
+struct Run {
+  const SdpSolverOptions& opt;
+  Clock::time_point start;
+  SdpResult& res;
+  IpoptCentring ipopt;
+  Blocks X;  // last dual estimate
+  bool x_corrected = false;
+  std::string why;  // reason for kFailure / kIterationLimit
+
+  bool OutOfTime() const { return std::chrono::duration<double>(Clock::now() - start).count() > opt.time_limit_s; }
+
+  // Path following on `p` (barrier `bar`) from strictly feasible y at μ.
+  // phase1: stop at t < 0, detect the infeasibility certificate.
+  Exit Follow(const SdpProblem& p, SdpBarrier& bar, Eigen::VectorXd& y, double& mu, bool phase1, double trace_base) {
+    const int m = p.num_variables();
+    const double cscale = 1.0 + p.c.lpNorm<Eigen::Infinity>();
+    const double c1 = 1.0 + p.c.lpNorm<1>();
+    std::function<bool(const Eigen::VectorXd&)> stop;
+    if (phase1) stop = [m](const Eigen::VectorXd& v) { return v(m - 1) < 0.0; };
+    double tol_factor = 1.0;
+    int retries = 0;
+    Eigen::VectorXd g(m), a(m);
+    Eigen::MatrixXd H;
+    for (;;) {
+      if (res.outer_iterations >= opt.max_outer_iterations) {
+        why = "outer iteration limit";
+        return Exit::kIterationLimit;
+      }
+      if (res.iterations >= opt.max_newton_iterations) {
+        why = "Newton iteration limit";
+        return Exit::kIterationLimit;
+      }
+      if (OutOfTime()) {
+        why = "time limit";
+        return Exit::kIterationLimit;
+      }
+      ++res.outer_iterations;
+      bar.set_mu(mu);
+      const double tol = std::max(1e-14 * cscale, opt.centring_tolerance * cscale * tol_factor);
+      const int budget = std::max(1, std::min(opt.max_centring_iterations, opt.max_newton_iterations - res.iterations));
+      internal::CentringResult cr = ipopt.Centre(bar, y, tol, budget, stop);
+      res.iterations += cr.iterations;
+      if (phase1) res.phase1_iterations += cr.iterations;
+      res.ipopt_status = cr.ipopt_status;
+      res.ipopt_status_name = cr.ipopt_status_name;
+      if (cr.stopped_by_user) return Exit::kFeasibleFound;
+      if (!bar.SetPoint(y)) {
+        why = "lost strict feasibility";
+        return Exit::kFailure;
+      }
+      // Newton step for f_μ at y, corrected dual estimate.
+      bar.Gradient(g);
+      bar.Hessian(H);
+      Eigen::LLT<Eigen::MatrixXd> llt(H);
+      if (llt.info() != Eigen::Success) {
+        const double reg = 1e-13 * std::max(1e-300, H.diagonal().cwiseAbs().maxCoeff());
+        llt.compute(H + reg * Eigen::MatrixXd::Identity(m, m));
+        if (llt.info() != Eigen::Success) {
+          why = "Hessian not positive definite";
+          return Exit::kFailure;
+        }
+      }
+      const Eigen::VectorXd dN = -llt.solve(g);
+      Blocks W = bar.InverseBlocks();
+      Blocks WDW = bar.WDW(dN);
+      Blocks XN(W.size());
+      for (size_t b = 0; b < W.size(); ++b) XN[b] = mu * (W[b] - WDW[b]);
+      x_corrected = dN.allFinite() && BlocksPsd(XN);
+      if (x_corrected) {
+        X = std::move(XN);
+      } else {
+        for (auto& B : W) B *= mu;
+        X = std::move(W);
+      }
+      // Trace bound active?
+      if (std::isfinite(bar.trace_bound()) && bar.slack_trace() < 0.1 * bar.trace_bound()) {
+        if (bar.trace_bound() < opt.trace_bound_max_factor * trace_base) {
+          bar.set_trace_bound(bar.trace_bound() * opt.trace_bound_growth);
+          continue;  // re-centre at the same μ
+        }
+        if (!phase1) return Exit::kUnbounded;
+      }
+      const double pobj = p.c.dot(y);
+      const double dobj = p.InnerProduct(0, X);
+      if (phase1) {
+        // Certificate of primal infeasibility: X ⪰ 0, F_i•X ≈ 0, F_0•X > 0.
+        if (dobj > 0.0) {
+          double trX = 0.0;
+          for (const auto& B : X) trX += B.trace();
+          Eigen::VectorXd r(m - 1);
+          for (int i = 1; i < m; ++i) r(i - 1) = p.InnerProduct(i, X);
+          if (trX > 0.0 && r.norm() <= opt.infeasibility_tolerance * dobj) {
+            res.primal_infeasibility_certificate = X;
+            for (auto& B : res.primal_infeasibility_certificate) B /= trX;
+            return Exit::kPrimalInfeasible;
+          }
+        }
+      } else if (x_corrected) {
+        const Blocks Z = bar.FBlocks();
+        double xz = 0.0;
+        for (size_t b = 0; b < Z.size(); ++b) xz += (X[b].array() * Z[b].array()).sum();
+        const double denom = 1.0 + std::abs(pobj) + std::abs(dobj);
+        if (xz / denom <= opt.target_gap && std::abs(pobj - dobj) / denom <= opt.target_gap) {
+          Eigen::VectorXd r(m);
+          for (int i = 1; i <= m; ++i) r(i - 1) = p.InnerProduct(i, X) - p.c(i - 1);
+          if (r.norm() / c1 <= opt.target_feasibility) return Exit::kTarget;
+          // Feasibility lags (e.g. the trace-bound term): centre harder.
+          if (++retries > 4) {
+            why = "dual feasibility not reached";
+            return Exit::kFailure;
+          }
+          tol_factor *= 1e-3;
+          continue;
+        }
+      }
+      if (mu < 1e-300 || !std::isfinite(pobj)) {
+        why = "barrier parameter underflow";
+        return Exit::kFailure;
+      }
+      // Predictor along the central-path tangent from y + Δ.
+      Eigen::VectorXd yc = y + dN;
+      if (!dN.allFinite() || !bar.SetPoint(yc)) {
+        yc = y;
+        bar.SetPoint(yc);
+      }
+      const Eigen::VectorXd dc = -llt.solve(p.c);
+      const double amax = bar.MaxStep(dc, 1.0);
+      double beta = std::min(1.0 - opt.min_mu_ratio, opt.step_fraction * amax);
+      if (beta < 1.0 - opt.max_mu_ratio) {
+        // Short predictor: plain reduction, Ipopt re-centres from yc.
+        beta = 1.0 - opt.max_mu_ratio;
+        y = yc;
+      } else {
+        Eigen::VectorXd yp = yc + beta * dc;
+        if (bar.SetPoint(yp)) {
+          y = yp;
+        } else {
+          y = yc;
+        }
+      }
+      mu *= (1.0 - beta);
+      if (!x_corrected && tol_factor > 1e-6) tol_factor *= 0.1;
+      bar.SetPoint(y);
+    }
+  }
+};
+
+void FillPoint(const SdpProblem& p, const Eigen::VectorXd& y, const Blocks& X, SdpResult& res) {
+  res.y = y;
+  res.Z = p.EvaluateF(y);
+  res.X = X;
+  res.primal_objective = p.c.dot(y);
+  res.dual_objective = p.InnerProduct(0, X);
+  res.dimacs = ComputeDimacsErrors(p, y, res.Z, res.X);
+  res.dimacs_valid = true;
+}
+
+}  // namespace
+
+void SdpSolverOptions::Validate() const {
+  auto positive = [](double v, const char* name) {
+    if (!(v > 0.0)) {
+      throw std::invalid_argument(std::string("SdpSolverOptions.") + name + " = " + std::to_string(v) +
+                                  ": expects a value > 0");
+    }
+  };
+  positive(target_feasibility, "target_feasibility");
+  positive(target_gap, "target_gap");
+  positive(optimal_tolerance, "optimal_tolerance");
+  positive(cone_tolerance, "cone_tolerance");
+  positive(inaccurate_tolerance, "inaccurate_tolerance");
+  positive(centring_tolerance, "centring_tolerance");
+  positive(trace_bound_factor, "trace_bound_factor");
+  positive(infeasibility_tolerance, "infeasibility_tolerance");
+  positive(time_limit_s, "time_limit_s");
+  if (!(step_fraction > 0.0 && step_fraction < 1.0)) {
+    throw std::invalid_argument("SdpSolverOptions.step_fraction = " + std::to_string(step_fraction) +
+                                ": expects a value in (0, 1)");
+  }
+  if (!(min_mu_ratio > 0.0 && min_mu_ratio <= max_mu_ratio && max_mu_ratio < 1.0)) {
+    throw std::invalid_argument("SdpSolverOptions: expects 0 < min_mu_ratio ≤ max_mu_ratio < 1");
+  }
+  if (!(trace_bound_growth > 1.0) || !(trace_bound_max_factor >= trace_bound_factor)) {
+    throw std::invalid_argument(
+        "SdpSolverOptions: expects trace_bound_growth > 1 and trace_bound_max_factor ≥ trace_bound_factor");
+  }
+  if (max_centring_iterations < 1 || max_outer_iterations < 1 || max_newton_iterations < 1) {
+    throw std::invalid_argument("SdpSolverOptions: iteration limits must be ≥ 1");
+  }
+}
+
+std::string SdpResult::Summary() const {
+  std::ostringstream os;
+  os << StatusWordSdp(status) << ": cᵀy = " << primal_objective << ", F0•X = " << dual_objective;
+  if (dimacs_valid) {
+    os << ", DIMACS [";
+    for (int k = 0; k < 6; ++k) os << (k ? " " : "") << dimacs.err[k];
+    os << "]";
+  }
+  os << ", " << iterations << " Newton steps (" << phase1_iterations << " phase I), " << outer_iterations
+     << " barrier updates, " << solve_time_s << " s, Ipopt " << ipopt_status_name;
+  if (!message.empty()) os << " — " << message;
+  return os.str();
+}
+
+SdpResult SolveSdp(const SdpProblem& problem, const SdpSolverOptions& options) {
+  problem.Validate();
+  options.Validate();
+  SdpResult res;
+  Run run{options, Clock::now(), res, IpoptCentring{}, {}, false, {}};
+  const int m = problem.num_variables();
+  auto finish = [&]() {
+    res.solve_time_s = std::chrono::duration<double>(Clock::now() - run.start).count();
+    return res;
+  };
+  if (m == 0) {
+    res.message = "no variables";
+    res.status = Status::kInvalidInput;
+    throw std::invalid_argument("SolveSdp expects at least one variable (m ≥ 1), got m = 0");
+  }
+
+  // ---- Phase I: a strictly feasible y.
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(m);
+  SdpBarrier bar(problem);
+  if (!bar.SetPoint(y)) {
+    const SdpProblem p1 = PhaseOneProblem(problem);
+    SdpBarrier bar1(p1);
+    const double lmin = MinEigenvalue(problem.EvaluateF(y));
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(m + 1);
+    z(m) = 1.1 * std::max(0.0, -lmin) + 1.0;
+    bar1.SetPoint(z);
+    double tr0 = 0.0;
+    for (const auto& B : bar1.FBlocks()) tr0 += B.trace();
+    const double base1 = std::max(1.0, tr0);
+    bar1.set_trace_bound(options.trace_bound_factor * base1);
+    if (!bar1.SetPoint(z)) {
+      res.message = "phase I start not strictly feasible";
+      return finish();
+    }
+    double mu1 = z(m) / p1.total_dimension();
+    const Exit e = run.Follow(p1, bar1, z, mu1, true, base1);
+    res.mu = mu1;
+    if (e == Exit::kPrimalInfeasible) {
+      res.status = Status::kPrimalInfeasible;
+      res.message = "phase I: no y with F(y) ⪰ 0 (certificate X: tr X = 1, F_i•X ≈ 0, F_0•X = " +
+                    std::to_string(problem.InnerProduct(0, res.primal_infeasibility_certificate)) + ")";
+      return finish();
+    }
+    if (e != Exit::kFeasibleFound) {
+      res.status = e == Exit::kIterationLimit ? Status::kIterationLimit : Status::kNumericalFailure;
+      res.message = "phase I found no strictly feasible point (" +
+                    (e == Exit::kTarget || e == Exit::kUnbounded ? std::string("stalled at t ≥ 0") : run.why) + ")";
+      return finish();
+    }
+    y = z.head(m);
+    if (!bar.SetPoint(y)) {
+      res.status = Status::kNumericalFailure;
+      res.message = "phase I point not strictly feasible";
+      return finish();
+    }
+  }
+
+  // ---- Phase II.
+  double tr0 = 0.0;
+  for (const auto& B : bar.FBlocks()) tr0 += B.trace();
+  const double base = std::max(1.0, tr0);
+  bar.set_trace_bound(options.trace_bound_factor * base);
+  if (!bar.SetPoint(y)) bar.set_trace_bound(10.0 * options.trace_bound_factor * base), bar.SetPoint(y);
+  Eigen::VectorXd a(m);
+  bar.BarrierGradient(a);
+  double mu = a.squaredNorm() > 0.0 ? problem.c.dot(a) / a.squaredNorm() : 0.0;
+  const double mu_floor = (1.0 + std::abs(problem.c.dot(y))) / problem.total_dimension();
+  if (!(mu > 1e-3 * mu_floor)) mu = mu_floor;
+  const Eigen::VectorXd y0 = y;
+  const Exit e = run.Follow(problem, bar, y, mu, false, base);
+  res.mu = mu;
+  if (e == Exit::kUnbounded) {
+    Eigen::VectorXd d = y - y0;
+    const double cd = problem.c.dot(d);
+    if (cd < 0.0) {
+      d /= -cd;
+      const Blocks D = problem.EvaluateLinear(d);
+      double nrm = 0.0;
+      for (const auto& B : D) nrm += B.squaredNorm();
+      nrm = std::sqrt(nrm);
+      const double lmin = MinEigenvalue(D);
+      if (lmin >= -options.infeasibility_tolerance * nrm) {
+        res.status = Status::kDualInfeasible;
+        res.dual_infeasibility_certificate = d;
+        res.y = y;
+        res.primal_objective = problem.c.dot(y);
+        res.message =
+            "primal unbounded: d with Σ d_i F_i ⪰ 0 (λ_min/‖·‖_F = " + std::to_string(lmin / nrm) + "), cᵀd = −1";
+        return finish();
+      }
+    }
+    run.why = "trace bound active without an unboundedness certificate";
+  }
+  if (!run.X.empty()) FillPoint(problem, y, run.X, res);
+  if (res.dimacs_valid && res.dimacs.Within(options.optimal_tolerance, options.cone_tolerance)) {
+    res.status = Status::kSolved;
+  } else if (res.dimacs_valid && res.dimacs.Within(options.inaccurate_tolerance, options.inaccurate_tolerance)) {
+    res.status = Status::kSolvedInaccurate;
+    res.message =
+        e == Exit::kTarget ? "targets met by the internal test, DIMACS errors above the optimal tolerance" : run.why;
+  } else {
+    res.status = e == Exit::kIterationLimit ? Status::kIterationLimit : Status::kNumericalFailure;
+    res.message = run.why;
+  }
+  return finish();
+}
+
+}  // namespace concord::design
