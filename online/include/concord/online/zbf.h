@@ -1,0 +1,50 @@
+#pragma once
+// The distributed zeroing barrier function of Chapter 6 for double
+// integrators ṗ = v, v̇ = u (6.1).
+//
+//   h_ij = √(2(α_i+α_j)(‖Δp_ij‖ − D)) + Δp_ijᵀΔv_ij/‖Δp_ij‖                (6.15)
+//
+// with Δp_ij = p_i − p_j, Δv_ij = v_i − v_j, D = D_s (+ the obstacle radius
+// when j is a static circular obstacle). The ZBF condition ḣ + γh³ ≥ 0 (6.18)
+// is linear in (u_i, u_j):
+//
+//   −Δp_ijᵀ(u_i − u_j) ≤ b_ij                                              (6.19)–(6.20)
+//   b_ij = γh³‖Δp‖ − (Δvᵀ Δp)²/‖Δp‖² + ‖Δv‖² + (α_i+α_j)ΔvᵀΔp/√(2(α_i+α_j)(‖Δp‖ − D))  (6.21)
+//
+// and is split between the two agents in proportion to their acceleration
+// limits (6.22): −Δp_ijᵀu_i ≤ α_i/(α_i+α_j)·b_ij. A static obstacle is an
+// agent with α_j = 0 and v_j = 0, so the robot takes the whole b_ij.
+
+#include <Eigen/Core>
+
+namespace concord::online {
+
+struct ZbfPair {
+  double h = 0.0;                                // h_ij (6.15)
+  double b = 0.0;                                // b_ij (6.21)
+  Eigen::Vector2d dp = Eigen::Vector2d::Zero();  // Δp_ij
+  double distance = 0.0;                         // ‖Δp_ij‖
+  // False when ‖Δp‖ − D ≤ min_gap (the pair is at or inside the unsafe set):
+  // h and b are then computed with ‖Δp‖ − D replaced by min_gap.
+  bool inside_margin = false;
+};
+
+// h_ij and b_ij for agents (or agent and obstacle) i, j. `alpha_sum` is
+// α_i + α_j > 0 (m/s²), `distance_offset` is D (m), `gamma` the ZBF gain of
+// κ(h) = γh³ (6.18), `min_gap` (m, > 0) guards the square root. No throw.
+ZbfPair ComputeZbfPair(const Eigen::Vector2d& p_i, const Eigen::Vector2d& v_i, const Eigen::Vector2d& p_j,
+                       const Eigen::Vector2d& v_j, double alpha_sum, double distance_offset, double gamma,
+                       double min_gap = 1e-9) noexcept;
+
+// h_ij alone (6.15), NaN inside the unsafe set (‖Δp‖ < D).
+double BarrierValue(const Eigen::Vector2d& p_i, const Eigen::Vector2d& v_i, const Eigen::Vector2d& p_j,
+                    const Eigen::Vector2d& v_j, double alpha_sum, double distance_offset) noexcept;
+
+// The neighbour radius of Corollary 6.2 (6.23) with the square the printed
+// formula lacks (see ../shared/thesis/NOTES.md):
+//   D_N = D_s + (∛(2(α_i+α_min)/γ) + β_i + β_max)² / (2(α_i+α_min))
+// (m). About 4.98 m for α = 1, β = 0.5, γ = 0.1, D_s = 0.1.
+double NeighbourRadius(double d_s, double alpha_i, double alpha_min, double beta_i, double beta_max,
+                       double gamma) noexcept;
+
+}  // namespace concord::online

@@ -1,0 +1,133 @@
+#pragma once
+// The ZBF-QP safe consensus controller of Chapter 6 for N planar double
+// integrators (6.1), distributed form: each agent i solves its own QP (6.24)
+//
+//   u_i* = argmin ½‖u_i − û_i‖²
+//          s.t. −Δp_ijᵀ u_i ≤ α_i/(α_i+α_j) b_ij    ∀ j ∈ N_i           (6.22)
+//               −Δp_ioᵀ u_i ≤ b_io                  ∀ static obstacles o (α_o = 0, v_o = 0)
+//               u_{i,c} ≤ k_v (β_i − v_{i,c}),  −u_{i,c} ≤ k_v (β_i + v_{i,c})   c = x, y
+//               ‖u_i‖∞ ≤ α_i
+//
+// with h_ij, b_ij from zbf.h (6.15), (6.21), û_i the nominal input (e.g. the
+// LQR consensus law (6.3), lqr_consensus_controller.h), and N_i the agents
+// within the neighbour radius (6.23) (corrected, NOTES.md) or a larger
+// sensing radius, found with a hashed uniform grid (not all pairs). A pair
+// is a neighbour pair when ‖Δp_ij‖ ≤ max(R_i, R_j), so both agents enforce
+// their share and the shares sum to the full constraint (6.19).
+//
+// Velocity limits ‖v_i‖∞ ≤ β_i (stated by the thesis but not enforced by
+// (6.24)) are enforced by the first-order barriers h_v = β_i ∓ v_{i,c} with
+// the linear class-K function k_v·h: u_{i,c} ≤ k_v(β_i − v_{i,c}) and
+// −u_{i,c} ≤ k_v(β_i + v_{i,c}). With k_v·T ≤ 1 they keep |v_{i,c}| ≤ β_i
+// exactly under a zero-order hold of period T (v⁺ = v + T u ≤ β).
+//
+// Setup() checks everything and allocates; Step() never allocates or throws.
+// When an agent's QP is infeasible (squeezed between approaching
+// neighbours) it gets the minimal-slack fallback of dense_qp2d.h with the
+// box kept hard, its flag in fell_back() is set and the step's status is
+// kPrimalInfeasible — never a silent unsafe input.
+
+#include <Eigen/Core>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "concord/models/status.h"
+#include "concord/online/dense_qp2d.h"
+#include "concord/online/neighbour_grid.h"
+#include "concord/online/sparse_qp.h"
+
+namespace concord::online {
+
+struct CircularObstacle {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // m
+  double radius_m = 0.0;                             // ≥ 0; enters the distance: D = D_s + radius
+};
+
+struct ZbfQpOptions {
+  double safety_distance_m = 0.1;  // D_s > 0 of (6.15)
+  double gamma = 0.1;              // γ > 0 of κ(h) = γh³ (6.18)
+  std::vector<double> alpha;       // α_i > 0 per agent (m/s²): ‖u_i‖∞ ≤ α_i and the braking term of (6.15)
+  std::vector<double> beta;  // β_i > 0 per agent (m/s): ‖v_i‖∞ ≤ β_i, used in (6.23) and the velocity barrier
+  // 0: each agent uses the corrected (6.23) radius R_i. > 0: this radius for
+  // every agent; it must be ≥ max_i R_i unless allow_short_radius (a shorter
+  // radius cannot keep the guarantee: pairs can enter it already unsafe).
+  double sensing_radius_m = 0.0;
+  bool allow_short_radius = false;
+  // Velocity barrier: enforce ‖v_i‖∞ ≤ β_i with gain k_v (1/s, > 0); use
+  // k_v ≤ 1/T for a zero-order hold of period T.
+  bool enforce_velocity_limits = true;
+  double velocity_barrier_gain_per_s = 10.0;
+  // ‖Δp‖ − D is floored at this (m, > 0) inside the square root of (6.15).
+  double min_gap_m = 1e-9;
+  DenseQp2dOptions qp;
+  std::vector<CircularObstacle> obstacles;
+};
+
+// Diagnostics of the last Step().
+struct ZbfStepStats {
+  int fallbacks = 0;             // agents whose QP had no feasible point
+  int pair_constraints = 0;      // agent–agent constraints formed (each pair counted from both sides)
+  int obstacle_constraints = 0;  // agent–obstacle constraints formed
+  int max_neighbours = 0;        // largest |N_i|
+  int inside_margin = 0;         // constraints formed with ‖Δp‖ − D ≤ min_gap (already unsafe)
+  double min_barrier = std::numeric_limits<double>::infinity();      // min h over constraints formed
+  double min_clearance_m = std::numeric_limits<double>::infinity();  // min ‖Δp‖ − D over constraints formed
+  double max_kkt_residual = 0.0;                                     // of the per-agent QPs that were solved
+};
+
+class ZbfQpController {
+ public:
+  // Checks the options for N agents and allocates. Returns kInvalidInput with
+  // message() naming the field on a bad value.
+  [[nodiscard]] Status Setup(int num_agents, const ZbfQpOptions& options);
+
+  // Safe inputs u (size N) from positions p, velocities v and nominal inputs
+  // û (size N each). kSolved: every QP solved; kPrimalInfeasible: at least one
+  // agent fell back (see fell_back()); kInvalidInput: not set up, a size
+  // mismatch or a non-finite number (then u_i = the box-clamped braking input
+  // −k_v v_i where v_i is finite, else 0). Never allocates, never throws.
+  [[nodiscard]] Status Step(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                            std::span<const Eigen::Vector2d> u_nominal, std::span<Eigen::Vector2d> u) noexcept;
+
+  // The centralized QP (6.19)–(6.21) over all 2N inputs with the same
+  // neighbour pairs, obstacles, velocity barriers and box as Step():
+  // minimise ½Σ‖u_i − û_i‖² s.t. one row −Δp_ijᵀu_i + Δp_ijᵀu_j ≤ b_ij per
+  // unordered neighbour pair. Rows: pairs (i < j) first, then obstacles, then
+  // per agent the two coordinate bounds. Allocates (it is the reference and
+  // benchmark path, not the embedded one). Returns false on invalid input.
+  bool AssembleCentralized(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                           std::span<const Eigen::Vector2d> u_nominal, SparseQpProblem& qp);
+
+  int num_agents() const { return n_; }
+  // Neighbour radius R_i actually used for agent i (m).
+  double radius(int i) const { return radius_[i]; }
+  // Corrected (6.23) radius of agent i (m), whatever sensing_radius_m says.
+  double corrected_radius(int i) const { return corrected_radius_[i]; }
+  const ZbfStepStats& stats() const { return stats_; }
+  // 1 where agent i fell back in the last Step().
+  const std::vector<unsigned char>& fell_back() const { return fell_back_; }
+  const ZbfQpOptions& options() const { return options_; }
+  const std::string& message() const { return message_; }
+
+ private:
+  bool Check(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+             std::span<const Eigen::Vector2d> u_nominal, std::size_t nu) const noexcept;
+  // Fills the rows of agent i's QP; returns their number.
+  int AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) noexcept;
+
+  ZbfQpOptions options_;
+  int n_ = 0;
+  bool set_up_ = false;
+  double max_radius_ = 0.0;
+  std::vector<double> radius_, corrected_radius_, obstacle_radius_;  // obstacle_radius_: per agent, added to D + r_o
+  NeighbourGrid grid_;
+  std::vector<Eigen::Vector2d> rows_a_;
+  std::vector<double> rows_b_;
+  std::vector<unsigned char> fell_back_;
+  ZbfStepStats stats_;
+  std::string message_;
+};
+
+}  // namespace concord::online

@@ -1,0 +1,289 @@
+// The distributed ZBF-QP (6.15)–(6.24): the CBF condition ḣ + γh³ ≥ −tol for
+// the controller's output on random scenes, with ḣ computed independently
+// (central finite difference of h along ṗ = v, v̇ = u); the neighbour grid
+// against all pairs; the corrected (6.23) radius; the centralized QP's
+// objective ≤ the stacked per-agent objective; the nominal law (6.3).
+#include "concord/online/zbf_qp_controller.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "concord/online/lqr_consensus_controller.h"
+#include "concord/online/neighbour_grid.h"
+#include "concord/online/zbf.h"
+
+namespace concord::online {
+namespace {
+
+struct Scene {
+  std::vector<Eigen::Vector2d> p, v, u_nom;
+};
+
+// The benchmark scene of issue 6: grid of spacing 0.3 m with ±0.05 m jitter,
+// |v|∞ ≤ 0.02 m/s, u_nom = mean_j(p_j − p_i) + 0.5(g − p_i)/max(1, ‖g − p_i‖) − 2v_i.
+Scene GridScene(int side, double spacing, double vmax, std::uint64_t seed, double radius) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> jit(-0.05, 0.05), vel(-vmax, vmax);
+  Scene s;
+  for (int a = 0; a < side; ++a)
+    for (int b = 0; b < side; ++b) {
+      s.p.emplace_back(a * spacing + jit(rng), b * spacing + jit(rng));
+      s.v.emplace_back(vel(rng), vel(rng));
+    }
+  const int n = static_cast<int>(s.p.size());
+  const Eigen::Vector2d g = Eigen::Vector2d::Constant(0.5 * (side - 1) * spacing);
+  s.u_nom.resize(n);
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    int cnt = 0;
+    for (int j = 0; j < n; ++j)
+      if (j != i && (s.p[j] - s.p[i]).norm() <= radius) mean += s.p[j] - s.p[i], ++cnt;
+    if (cnt > 0) mean /= cnt;
+    const Eigen::Vector2d to_goal = g - s.p[i];
+    s.u_nom[i] = mean + 0.5 * to_goal / std::max(1.0, to_goal.norm()) - 2.0 * s.v[i];
+  }
+  return s;
+}
+
+// ḣ by central differences along the double-integrator flow with input u.
+double HdotNumeric(const Eigen::Vector2d& pi, const Eigen::Vector2d& vi, const Eigen::Vector2d& ui,
+                   const Eigen::Vector2d& pj, const Eigen::Vector2d& vj, const Eigen::Vector2d& uj, double asum,
+                   double D) {
+  const double e = 1e-6;
+  auto h = [&](double t) {
+    return BarrierValue(pi + t * vi + 0.5 * t * t * ui, vi + t * ui, pj + t * vj + 0.5 * t * t * uj, vj + t * uj, asum,
+                        D);
+  };
+  return (h(e) - h(-e)) / (2 * e);
+}
+
+TEST(Zbf, CorrectedNeighbourRadiusMatchesNotes) {
+  // NOTES.md: about 4.98 m with α = 1, β = 0.5, γ = 0.1, D_s = 0.1:
+  // 0.1 + (∛40 + 1)²/4 = 4.98497...
+  const double r = NeighbourRadius(0.1, 1.0, 1.0, 0.5, 0.5, 0.1);
+  EXPECT_NEAR(r, 0.1 + std::pow(std::cbrt(40.0) + 1.0, 2) / 4.0, 1e-14);
+  EXPECT_NEAR(r, 4.985, 5e-3);
+}
+
+TEST(Zbf, PairTermsSatisfyTheZbfIdentity) {
+  // With −Δpᵀ(u_i − u_j) = b_ij exactly, ḣ + γh³ = 0 (the constraint is tight).
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector2d pi(u(rng), u(rng)), pj(3 + u(rng), u(rng)), vi(u(rng), u(rng)), vj(u(rng), u(rng));
+    const double asum = 2.0, D = 0.1, gamma = 0.1;
+    const ZbfPair z = ComputeZbfPair(pi, vi, pj, vj, asum, D, gamma);
+    ASSERT_FALSE(z.inside_margin);
+    // u_i along −Δp with −Δpᵀu_i = b, u_j = 0.
+    const Eigen::Vector2d ui = -z.dp * (z.b / z.dp.squaredNorm());
+    const double hdot = HdotNumeric(pi, vi, ui, pj, vj, Eigen::Vector2d::Zero(), asum, D);
+    EXPECT_NEAR(hdot + gamma * std::pow(z.h, 3), 0.0, 1e-6 * (1 + std::abs(hdot))) << k;
+    EXPECT_NEAR(z.h, BarrierValue(pi, vi, pj, vj, asum, D), 1e-14);
+  }
+}
+
+TEST(NeighbourGrid, MatchesAllPairs) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-20.0, 20.0);
+  std::vector<Eigen::Vector2d> pts(3000);
+  for (auto& p : pts) p = {u(rng), u(rng)};
+  NeighbourGrid grid;
+  ASSERT_TRUE(grid.Setup(3000, 1.3));
+  ASSERT_TRUE(grid.Build(pts));
+  long found = 0, expected = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::set<int> got;
+    grid.ForEachNeighbour(i, 1.3, [&](int j, double d) {
+      got.insert(j);
+      EXPECT_NEAR(d, (pts[j] - pts[i]).norm(), 1e-12);
+    });
+    std::set<int> ref;
+    for (int j = 0; j < 3000; ++j)
+      if (j != i && (pts[j] - pts[i]).norm() <= 1.3) ref.insert(j);
+    EXPECT_EQ(got, ref) << i;
+    found += got.size();
+    expected += ref.size();
+  }
+  EXPECT_EQ(found, expected);
+  EXPECT_GT(expected, 10000);  // the scene is dense enough to matter
+}
+
+ZbfQpOptions BenchOptions(int n) {
+  ZbfQpOptions o;
+  o.safety_distance_m = 0.1;
+  o.gamma = 0.1;
+  o.alpha.assign(n, 1.0);
+  o.beta.assign(n, 0.5);
+  o.sensing_radius_m = 0.75;
+  o.allow_short_radius = true;  // the benchmark scene of the issue fixes 0.75 m
+  o.velocity_barrier_gain_per_s = 10.0;
+  return o;
+}
+
+TEST(ZbfQpController, CbfConditionHoldsOnRandomScenes) {
+  int checked = 0, active = 0, scenes_with_fallback = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    Scene s = GridScene(12, 0.3, 0.03, seed, 0.75);
+    const int n = static_cast<int>(s.p.size());
+    // Random nominal inputs up to the box: many pairs would violate (6.18).
+    std::mt19937_64 rng(1000 + seed);
+    std::uniform_real_distribution<double> un(-1.0, 1.0);
+    for (int i = 0; i < n; ++i) s.u_nom[i] = {un(rng), un(rng)};
+    ZbfQpController ctrl;
+    ZbfQpOptions o = BenchOptions(n);
+    ASSERT_EQ(ctrl.Setup(n, o), Status::kSolved) << ctrl.message();
+    std::vector<Eigen::Vector2d> u(n);
+    const Status st = ctrl.Step(s.p, s.v, s.u_nom, u);
+    ASSERT_NE(st, Status::kInvalidInput);
+    if (st == Status::kPrimalInfeasible) ++scenes_with_fallback;
+    EXPECT_LE(ctrl.stats().max_kkt_residual, 1e-12);
+    for (int i = 0; i < n; ++i) {
+      EXPECT_LE(u[i].lpNorm<Eigen::Infinity>(), o.alpha[i]);
+      for (int j = i + 1; j < n; ++j) {
+        if ((s.p[i] - s.p[j]).norm() > 0.75) continue;
+        if (ctrl.fell_back()[i] || ctrl.fell_back()[j]) continue;
+        const double h = BarrierValue(s.p[i], s.v[i], s.p[j], s.v[j], 2.0, 0.1);
+        const double hdot = HdotNumeric(s.p[i], s.v[i], u[i], s.p[j], s.v[j], u[j], 2.0, 0.1);
+        const double cond = hdot + 0.1 * h * h * h;  // (6.18)
+        EXPECT_GE(cond, -1e-6 * (1.0 + std::abs(hdot))) << "pair " << i << "," << j;
+        ++checked;
+        // Would the nominal input have violated it? Count active pairs.
+        const double hdot_nom = HdotNumeric(s.p[i], s.v[i], s.u_nom[i], s.p[j], s.v[j], s.u_nom[j], 2.0, 0.1);
+        if (hdot_nom + 0.1 * h * h * h < -1e-6) ++active;
+      }
+      // Velocity barrier: u_c ≤ k(β − v_c), −u_c ≤ k(β + v_c).
+      if (!ctrl.fell_back()[i]) {
+        for (int c = 0; c < 2; ++c) {
+          EXPECT_LE(u[i][c], 10.0 * (0.5 - s.v[i][c]) + 1e-12);
+          EXPECT_LE(-u[i][c], 10.0 * (0.5 + s.v[i][c]) + 1e-12);
+        }
+      }
+    }
+  }
+  std::printf("pairs checked %d, nominal-violating pairs %d, scenes with a fallback %d\n", checked, active,
+              scenes_with_fallback);
+  EXPECT_GT(checked, 5000);
+  EXPECT_GT(active, 100);  // the nominal input violates (6.18) often: the QP does work
+}
+
+TEST(ZbfQpController, RejectsShortRadiusUnlessAllowed) {
+  ZbfQpController ctrl;
+  ZbfQpOptions o = BenchOptions(4);
+  o.allow_short_radius = false;
+  EXPECT_EQ(ctrl.Setup(4, o), Status::kInvalidInput);
+  EXPECT_NE(ctrl.message().find("sensing_radius_m"), std::string::npos) << ctrl.message();
+  o.sensing_radius_m = 0.0;  // the corrected (6.23)
+  ASSERT_EQ(ctrl.Setup(4, o), Status::kSolved) << ctrl.message();
+  EXPECT_NEAR(ctrl.radius(0), NeighbourRadius(0.1, 1.0, 1.0, 0.5, 0.5, 0.1), 1e-15);
+  o.alpha[2] = -1.0;
+  EXPECT_EQ(ctrl.Setup(4, o), Status::kInvalidInput);
+  EXPECT_NE(ctrl.message().find("alpha[2]"), std::string::npos) << ctrl.message();
+}
+
+TEST(ZbfQpController, NonFiniteInputGivesBrakingAndStatus) {
+  ZbfQpController ctrl;
+  ZbfQpOptions o = BenchOptions(2);
+  ASSERT_EQ(ctrl.Setup(2, o), Status::kSolved);
+  std::vector<Eigen::Vector2d> p = {{0, 0}, {1, 0}}, v = {{0.05, 0}, {0, 0}}, un = {{0, 0}, {std::nan(""), 0}};
+  std::vector<Eigen::Vector2d> u(2);
+  EXPECT_EQ(ctrl.Step(p, v, un, u), Status::kInvalidInput);
+  EXPECT_NEAR(u[0].x(), -0.5, 1e-15);  // −k_v v, inside the box
+  EXPECT_EQ(u[1], Eigen::Vector2d::Zero());
+}
+
+TEST(ZbfQpController, ObstacleTakesNoShare) {
+  // One robot heading at 0.5 m/s straight for an obstacle 1 m ahead: the
+  // whole b_io constrains it, and the CBF condition holds with v_o = 0.
+  ZbfQpOptions o;
+  o.alpha = {1.0};
+  o.beta = {0.5};
+  o.obstacles = {{Eigen::Vector2d(1.0, 0.0), 0.2}};
+  o.enforce_velocity_limits = false;
+  ZbfQpController ctrl;
+  ASSERT_EQ(ctrl.Setup(1, o), Status::kSolved) << ctrl.message();
+  std::vector<Eigen::Vector2d> p = {{0, 0}}, v = {{0.5, 0}}, un = {{1.0, 0}}, u(1);
+  ASSERT_EQ(ctrl.Step(p, v, un, u), Status::kSolved);
+  EXPECT_EQ(ctrl.stats().obstacle_constraints, 1);
+  const double D = 0.1 + 0.2;
+  const double h = BarrierValue(p[0], v[0], o.obstacles[0].centre, Eigen::Vector2d::Zero(), 1.0, D);
+  const double hdot =
+      HdotNumeric(p[0], v[0], u[0], o.obstacles[0].centre, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), 1.0, D);
+  EXPECT_GE(hdot + 0.1 * h * h * h, -1e-7);
+  // The constraint is active (nominal pushes at it): tight.
+  EXPECT_NEAR(hdot + 0.1 * h * h * h, 0.0, 1e-6);
+  EXPECT_LT(u[0].x(), 1.0);
+}
+
+TEST(ZbfQpController, CentralizedObjectiveNoLargerThanStackedPerAgent) {
+  int compared = 0;
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    Scene s = GridScene(6, 0.3, 0.03, 100 + seed, 0.75);
+    const int n = static_cast<int>(s.p.size());
+    std::mt19937_64 rng(2000 + seed);
+    std::uniform_real_distribution<double> ud(-1.0, 1.0);
+    for (auto& un : s.u_nom) un = {ud(rng), ud(rng)};
+    ZbfQpController ctrl;
+    ASSERT_EQ(ctrl.Setup(n, BenchOptions(n)), Status::kSolved);
+    std::vector<Eigen::Vector2d> u(n);
+    const Status st = ctrl.Step(s.p, s.v, s.u_nom, u);
+    if (st != Status::kSolved) continue;  // the comparison holds on steps without fallback
+    SparseQpProblem qp;
+    ASSERT_TRUE(ctrl.AssembleCentralized(s.p, s.v, s.u_nom, qp));
+    SparseQpSolver solver;
+    const SparseQpResult r = solver.Solve(qp);
+    ASSERT_EQ(r.status, Status::kSolved) << r.Summary();
+    Eigen::VectorXd stacked(2 * n);
+    double f_stacked = 0.0;
+    for (int i = 0; i < n; ++i) {
+      stacked.segment<2>(2 * i) = u[i];
+      f_stacked += 0.5 * (u[i] - s.u_nom[i]).squaredNorm();
+    }
+    // The stacked solution is feasible for the centralized QP (shares sum to b_ij).
+    const Eigen::VectorXd As = qp.A * stacked;
+    for (Eigen::Index k = 0; k < As.size(); ++k) {
+      EXPECT_LE(As[k], qp.u[k] + 1e-10 * (1 + std::abs(qp.u[k])));
+      EXPECT_GE(As[k], qp.l[k] - 1e-10 * (1 + std::abs(qp.l[k])));
+    }
+    EXPECT_LE(r.primal_residual, 1e-8);
+    EXPECT_LE(r.objective, f_stacked * (1 + 1e-8) + 1e-12);
+    ++compared;
+  }
+  EXPECT_GE(compared, 3);
+}
+
+TEST(LqrConsensus, BracketedLawWithOffsets) {
+  // Two agents, a_12 = a_21 = 1, b = (1, 0). Hand computation of (6.3) with
+  // brackets: û_1 = −cK[(x̃_1 − x̃_2) + (x̃_1 − x_r)], x̃_i = x_i − δ̄_i.
+  Eigen::Matrix<double, 2, 4> K;
+  K << 0.2236068, 0, 1.2030019, 0, 0, 0.2236068, 0, 1.2030019;
+  Eigen::MatrixXd adj(2, 2);
+  adj << 0, 1, 1, 0;
+  const models::Graph g = models::Graph::FromAdjacency(adj, false);
+  LqrConsensusController c;
+  const std::vector<Eigen::Vector2d> offsets = {{0.2, 0.0}, {-0.2, 0.0}};
+  ASSERT_EQ(c.Setup(K, 2.0, g, Eigen::Vector2d(1.0, 0.0), offsets), Status::kSolved) << c.message();
+  const std::vector<Eigen::Vector2d> p = {{1.0, 2.0}, {0.0, -1.0}}, v = {{0.1, 0.0}, {0.0, 0.3}};
+  std::vector<Eigen::Vector2d> u(2);
+  ASSERT_EQ(c.Compute(p, v, {0.5, 0.5}, {0.0, 0.0}, u), Status::kSolved);
+  Eigen::Vector4d x1, x2, xr;
+  x1 << 1.0 - 0.2, 2.0, 0.1, 0.0;
+  x2 << 0.0 + 0.2, -1.0, 0.0, 0.3;
+  xr << 0.5, 0.5, 0.0, 0.0;
+  const Eigen::Vector2d u1 = -2.0 * K * ((x1 - x2) + (x1 - xr));
+  const Eigen::Vector2d u2 = -2.0 * K * (x2 - x1);
+  EXPECT_LE((u[0] - u1).norm(), 1e-14);
+  EXPECT_LE((u[1] - u2).norm(), 1e-14);
+  // At the formation (p_i = p_r + δ_i, v = 0) the input vanishes.
+  const std::vector<Eigen::Vector2d> pf = {{0.7, 0.5}, {0.3, 0.5}}, vf = {{0, 0}, {0, 0}};
+  ASSERT_EQ(c.Compute(pf, vf, {0.5, 0.5}, {0.0, 0.0}, u), Status::kSolved);
+  EXPECT_LE(u[0].norm() + u[1].norm(), 1e-15);
+}
+
+}  // namespace
+}  // namespace concord::online
