@@ -197,9 +197,10 @@ Status AdaptiveIntegrator::Step() {
 IntegrationResult AdaptiveIntegrator::Integrate(double t_end, Eigen::VectorXd* x_end, const Observer& observer) {
   Impl& m = *impl_;
   if (!m.initialized) throw std::invalid_argument("AdaptiveIntegrator::Integrate: call Initialize() first");
-  if (!std::isfinite(t_end) || t_end < m.t_now) {
+  const double slack = 1e-12 * std::max(1.0, std::abs(m.t_now));
+  if (!std::isfinite(t_end) || t_end < m.t_prev - slack) {
     std::ostringstream msg;
-    msg << "AdaptiveIntegrator::Integrate expects a finite t_end ≥ t_now = " << m.t_now << ", got " << t_end;
+    msg << "AdaptiveIntegrator::Integrate expects a finite t_end ≥ t_prev = " << m.t_prev << ", got " << t_end;
     throw std::invalid_argument(msg.str());
   }
   if (x_end != nullptr && x_end->size() != m.n) {

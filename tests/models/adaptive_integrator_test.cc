@@ -239,6 +239,31 @@ TEST(AdaptiveIntegrator, RosenbrockHandlesStiffSystemWithFewSteps) {
   EXPECT_EQ(ros_user.rhs_evaluations < ros_fd.rhs_evaluations, true);
 }
 
+// Output times closer than the step: each lies in the last step or beyond,
+// and is served from the dense output.
+TEST(AdaptiveIntegrator, DenseSamplesCloserThanTheStep) {
+  const Eigen::MatrixXd A = TestMatrix();
+  const Eigen::Vector3d x0(1.0, -0.5, 2.0);
+  AdaptiveIntegratorOptions options;
+  options.absolute_tolerance = 1e-10;
+  options.relative_tolerance = 1e-10;
+  AdaptiveIntegrator integrator(LinearRhs(A), options);
+  integrator.Initialize(0.0, x0);
+  Eigen::VectorXd x(3);
+  double worst = 0.0;
+  long steps = 0;
+  const int kSamples = 5000;
+  for (int j = 1; j <= kSamples; ++j) {
+    const double t = 5.0 * j / kSamples;
+    const IntegrationResult r = integrator.Integrate(t, &x);
+    ASSERT_EQ(r.status, Status::kSolved) << r.Summary();
+    steps += r.steps;
+    worst = std::max(worst, (x - (A * t).exp() * x0).lpNorm<Eigen::Infinity>());
+  }
+  EXPECT_LT(steps, kSamples / 10);  // most samples needed no step
+  EXPECT_LE(worst, 20 * 1e-10);
+}
+
 TEST(AdaptiveIntegrator, NonFiniteStateEndsWithStatusAndTime) {
   const OdeRhs f = [](double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot) {
     xdot = -x;
@@ -303,7 +328,7 @@ TEST(AdaptiveIntegrator, StepBudgetObserverAndBadInput) {
   EXPECT_EQ(r.status, Status::kSolved);
   EXPECT_EQ(r.stop, IntegrationStop::kStoppedByObserver);
   EXPECT_EQ(calls, 2);
-  EXPECT_THROW(integrator.Integrate(integrator.t_now() - 1.0), std::invalid_argument);
+  EXPECT_THROW(integrator.Integrate(integrator.t_prev() - 1.0), std::invalid_argument);
   Eigen::VectorXd x(2);
   EXPECT_THROW(integrator.Interpolate(integrator.t_now(), x), std::invalid_argument);
   Eigen::VectorXd y(1);

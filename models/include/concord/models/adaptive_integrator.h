@@ -87,9 +87,11 @@ class AdaptiveIntegrator {
 
   // Steps until t_now ≥ t_end (steps may overshoot t_end: the dense output
   // covers it; `x_end`, when given (size n), receives x(t_end) by
-  // interpolation). The observer, when given, runs after each step. Throws
-  // std::invalid_argument when not initialised or t_end < t_now or x_end has
-  // the wrong size.
+  // interpolation). A t_end already inside the last step [t_prev, t_now]
+  // takes no step, so that output times closer than a step can be
+  // requested in increasing order. The observer, when given, runs after each
+  // step. Throws std::invalid_argument when not initialised, t_end < t_prev
+  // or x_end has the wrong size.
   IntegrationResult Integrate(double t_end, Eigen::VectorXd* x_end = nullptr, const Observer& observer = {});
 
   bool initialized() const;
