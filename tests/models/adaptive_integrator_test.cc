@@ -51,16 +51,16 @@ Eigen::MatrixXd StiffMatrix() {
 
 class AdaptiveMethodTest : public ::testing::TestWithParam<AdaptiveMethod> {};
 
-// The global error on ẋ = Ax over [0, 5] stays within C·tol with C = 20
-// (abs = rel = tol). Measured ratios (error / tol) are printed on failure;
-// the constant covers the accumulation of per-step local errors, which the
-// controllers bound, not the global error.
+// The global error on ẋ = Ax over [0, 5] stays within C·tol with C = 5
+// (abs = rel = tol). The controllers bound the local error per step, not
+// the global error, hence a constant; measured error/tol: Dormand–Prince
+// 1.01, 0.99, 0.89 and Rosenbrock4 0.50, 0.61, 0.61 for tol 1e-5, 1e-7, 1e-9.
 TEST_P(AdaptiveMethodTest, MeetsToleranceOnLinearSystem) {
   const Eigen::MatrixXd A = TestMatrix();
   const Eigen::Vector3d x0(1.0, -0.5, 2.0);
   const double T = 5.0;
   const Eigen::VectorXd exact = (A * T).exp() * x0;
-  constexpr double kC = 20.0;
+  constexpr double kC = 5.0;
   for (double tol : {1e-5, 1e-7, 1e-9}) {
     AdaptiveIntegratorOptions options;
     options.method = GetParam();
