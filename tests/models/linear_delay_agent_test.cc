@@ -19,13 +19,18 @@
 namespace {
 std::atomic<long> g_allocations{0};
 }
-void* operator new(std::size_t size) {
+// GCC 12 flags free() in a replaced operator delete as mismatched once it
+// inlines both replacements (a false positive): keep them out of line.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+__attribute__((noinline)) void* operator new(std::size_t size) {
   ++g_allocations;
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace concord::models {
 namespace {

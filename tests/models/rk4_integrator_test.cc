@@ -3,12 +3,32 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
+
+// Counts heap allocations in this test executable.
+namespace {
+std::atomic<long> g_allocations{0};
+}
+// GCC 12 flags free() in a replaced operator delete as mismatched once it
+// inlines both replacements (a false positive): keep them out of line.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+__attribute__((noinline)) void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
+__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace concord::models {
 namespace {
@@ -80,6 +100,24 @@ TEST(Rk4Integrator, StepMatchesIntegrateAndLastStepLandsOnEnd) {
   EXPECT_EQ(r.steps, 4);
   for (int k = 0; k < 4; ++k) ASSERT_EQ(rk4.Step(LinearRhs(A), 0.25 * k, y, 0.25), Status::kSolved);
   EXPECT_LE((x - y).lpNorm<Eigen::Infinity>(), 1e-15);
+}
+
+// The plant step of a sampled controller: no allocation after the first
+// call (Odeint sizes its stage vectors once).
+TEST(Rk4Integrator, StepAllocatesNothingAfterTheFirstCall) {
+  const Eigen::MatrixXd A = TestMatrix();
+  const OdeRhs f = LinearRhs(A);
+  Rk4Integrator rk4(3);
+  Eigen::VectorXd x = Eigen::Vector3d(1.0, 0.0, 0.0);
+  ASSERT_EQ(rk4.Step(f, 0.0, x, 0.01), Status::kSolved);
+  const long before = g_allocations.load();
+  Status s = Status::kSolved;
+  for (int k = 1; k < 1000; ++k) {
+    if (rk4.Step(f, 0.01 * k, x, 0.01) != Status::kSolved) s = Status::kNumericalFailure;
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(s, Status::kSolved);
+  EXPECT_LE((x - (A * 10.0).exp() * Eigen::Vector3d(1.0, 0.0, 0.0)).norm(), 1e-9);
 }
 
 TEST(Rk4Integrator, NonFiniteStateEndsWithStatusAndTime) {
