@@ -217,7 +217,7 @@ SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWa
           st->plan_b.push_back(c);
         }
     s_ = std::move(st);
-    if (!factor_->Analyze(nk, s_->k_ptr, s_->k_ind, mE > 0)) {
+    if (!factor_->Analyze(nk, s_->k_ptr, s_->k_ind, mE > 0, o.supernodal_factorization)) {
       s_.reset();
       res.status = Status::kNumericalFailure;
       res.message = "CHOLMOD symbolic analysis failed";
@@ -257,16 +257,21 @@ SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWa
   };
   Eigen::VectorXd rhs(nk), sol(nk), corr(nk), kd(nk);
   // Solves the unregularised reduced system with refinement.
+  Eigen::VectorXd dcorr(nk);
   auto solve = [&](const Eigen::VectorXd& r_in, Eigen::VectorXd& out) {
     if (!factor_->Solve(r_in.data(), out.data())) return false;
     const double scale = 1.0 + InfNorm(r_in);
+    double last = kInf;
     for (int step = 0; step < o.max_refinement_steps; ++step) {
       factor_->Multiply(out.data(), kd.data());
       kd.head(n) -= rho * out.head(n);
       kd.tail(mE) += delta * out.tail(mE);
       corr = r_in - kd;
-      if (InfNorm(corr) <= o.refinement_tolerance * scale) break;
-      Eigen::VectorXd dcorr(nk);
+      const double res_norm = InfNorm(corr);
+      // Stop at the tolerance, or when refinement stagnates (the residual
+      // no longer halves: rounding level of the unregularised system).
+      if (res_norm <= o.refinement_tolerance * scale || res_norm > 0.5 * last) break;
+      last = res_norm;
       if (!factor_->Solve(corr.data(), dcorr.data())) return false;
       out += dcorr;
     }

@@ -163,6 +163,21 @@ Status ZbfQpController::Step(std::span<const Eigen::Vector2d> p, std::span<const
   return stats_.fallbacks > 0 ? Status::kPrimalInfeasible : Status::kSolved;
 }
 
+int ZbfQpController::AgentConstraints(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                                      std::span<const Eigen::Vector2d>& a, std::span<const double>& b) noexcept {
+  a = {};
+  b = {};
+  if (!set_up_ || i < 0 || i >= n_ || p.size() != static_cast<std::size_t>(n_) ||
+      v.size() != static_cast<std::size_t>(n_))
+    return 0;
+  const ZbfStepStats saved = stats_;
+  const int rows = AgentRows(i, p, v);
+  stats_ = saved;
+  a = std::span<const Eigen::Vector2d>(rows_a_.data(), rows);
+  b = std::span<const double>(rows_b_.data(), rows);
+  return rows;
+}
+
 bool ZbfQpController::AssembleCentralized(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
                                           std::span<const Eigen::Vector2d> u_nominal, SparseQpProblem& qp) {
   if (!Check(p, v, u_nominal, static_cast<std::size_t>(n_)) || !grid_.Build(p)) return false;

@@ -33,8 +33,9 @@ void CholmodFactor::Release() {
   n_ = 0;
 }
 
-bool CholmodFactor::Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_ind,
-                            bool quasidefinite) {
+bool CholmodFactor::Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_ind, bool quasidefinite,
+                            bool supernodal) {
+  supernodal_ = supernodal;
   Release();
   if (n <= 0 || static_cast<int>(col_ptr.size()) != n + 1) return false;
   const std::size_t nnz = static_cast<std::size_t>(col_ptr[n]);
@@ -46,10 +47,13 @@ bool CholmodFactor::Analyze(int n, const std::vector<int>& col_ptr, const std::v
   quasidefinite_ = quasidefinite;
   // Quasidefinite matrices need LDLᵀ (negative pivots), which CHOLMOD does
   // only in simplicial form; definite ones take CHOLMOD's automatic choice.
-  common_->supernodal = quasidefinite ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
+  common_->supernodal = (quasidefinite || !supernodal_) ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
   common_->final_ll = quasidefinite ? 0 : 1;
-  // Orderings: try AMD and METIS (when compiled in) and keep the best.
-  common_->nmethods = 0;
+  // Ordering: AMD only (METIS trials cost more analysis time than they save
+  // on the ZBF-QP patterns measured in bench/qp_centralized.cc).
+  common_->nmethods = 1;
+  common_->method[0].ordering = CHOLMOD_AMD;
+  common_->postorder = 1;
   factor_ = cholmod_analyze(matrix_, common_);
   if (factor_ == nullptr || common_->status < CHOLMOD_OK) {
     Release();

@@ -5,7 +5,8 @@
 // numerical factorisation with new values.
 //
 // Two modes:
-//  * positive definite: supernodal (or simplicial, CHOLMOD's choice) LLᵀ;
+//  * positive definite: simplicial LLᵀ, or CHOLMOD's supernodal/simplicial
+//    choice when asked;
 //  * quasidefinite [H Aᵀ; A −D] with H ≻ 0, D ≻ 0: simplicial LDLᵀ without
 //    pivoting, which exists for every symmetric ordering (Vanderbei 1995).
 
@@ -30,7 +31,10 @@ class CholmodFactor {
   // the compressed-column pattern (col_ptr: n+1 entries, row_ind: sorted row
   // indices per column, each ≤ its column). Allocates. Returns false when
   // CHOLMOD fails (out of memory, bad pattern).
-  bool Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_ind, bool quasidefinite);
+  // `supernodal` allows CHOLMOD's supernodal LLᵀ (BLAS-3) for definite
+  // matrices; otherwise the simplicial form is used.
+  bool Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_ind, bool quasidefinite,
+               bool supernodal = false);
 
   // Numerical values of the upper triangle, in the order of row_ind; write
   // them, then call Factorize().
@@ -60,6 +64,7 @@ class CholmodFactor {
   cholmod_dense_struct* work_e_ = nullptr;
   int n_ = 0;
   bool quasidefinite_ = false;
+  bool supernodal_ = false;
 };
 
 }  // namespace concord::online::internal

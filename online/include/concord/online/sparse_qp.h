@@ -14,8 +14,8 @@
 // solves the reduced quasidefinite system
 //   [P + Gᵀ W G + ρI   A_Eᵀ] [dx]   [r₁]
 //   [A_E               −δI ] [dy] = [r₂],   W = diag(z/s),
-// factorised by CHOLMOD (supernodal LLᵀ when there are no equalities,
-// simplicial LDLᵀ otherwise) with iterative refinement against the
+// factorised by CHOLMOD (LLᵀ when there are no equalities, simplicial LDLᵀ
+// otherwise; AMD ordering) with iterative refinement against the
 // unregularised system. The symbolic analysis is kept while the sparsity
 // patterns of P and A do not change, so a trajectory of QPs with the same
 // pattern (the ZBF-QP with unchanged neighbour sets) pays for it once.
@@ -54,9 +54,14 @@ struct SparseQpOptions {
   double primal_regularization = 1e-8;
   double dual_regularization = 1e-8;
   // At most this many refinement steps per solve; stop when the unregularised
-  // residual ‖r‖∞ ≤ refinement_tolerance·(1 + ‖rhs‖∞).
+  // residual ‖r‖∞ ≤ refinement_tolerance·(1 + ‖rhs‖∞) or when a step fails to
+  // halve it (refinement has reached the rounding level).
   int max_refinement_steps = 20;
   double refinement_tolerance = 1e-14;
+  // Allow CHOLMOD's supernodal LLᵀ when there are no equality rows. Off by
+  // default: on the ZBF-QP patterns (bench/qp_centralized.cc) the simplicial
+  // factorisation was about 2× faster on this machine.
+  bool supernodal_factorization = false;
   // Fraction of the step to the boundary of s ≥ 0, z ≥ 0 taken each iteration.
   double step_fraction = 0.99;
   // Declare primal (dual) infeasibility when a certificate with relative

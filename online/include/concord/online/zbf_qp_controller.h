@@ -100,6 +100,13 @@ class ZbfQpController {
   bool AssembleCentralized(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
                            std::span<const Eigen::Vector2d> u_nominal, SparseQpProblem& qp);
 
+  // Agent i's half-planes exactly as the last Step() formed them (call it
+  // after Step() with the same p, v: it reuses that step's neighbour grid);
+  // they stay valid until the next call. For export, tests and benchmarks.
+  // Returns the number of rows (0 when not set up or i is out of range).
+  int AgentConstraints(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                       std::span<const Eigen::Vector2d>& a, std::span<const double>& b) noexcept;
+
   int num_agents() const { return n_; }
   // Neighbour radius R_i actually used for agent i (m).
   double radius(int i) const { return radius_[i]; }

@@ -1,0 +1,121 @@
+// The centralized ZBF-QP (6.19)–(6.21) over all 2N inputs on the fixed scene
+// of issue 6, N = 10, 100, 1000, 5000: cold (fresh solver: pattern, CHOLMOD
+// analysis, factorisations) and warm along 20 steps (same solver, previous
+// solution as start, analysis reused while the neighbour pairs do not
+// change), tolerance 1e-9 relative (SparseQpOptions::tolerance). The scene
+// moves with the centralized solution applied (zero-order hold, 0.01 s).
+// The step-0 QPs are exported and solved by cvxopt's solvers.qp
+// (bench/qp_cvxopt.py) in the same run, with time ratios and objective
+// differences printed.
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "zbf_bench_scene.h"
+
+using namespace concord;
+
+int main(int argc, char** argv) {
+  std::vector<int> sizes;
+  bool run_cvxopt = true;
+  for (int k = 1; k < argc; ++k) {
+    if (std::string(argv[k]) == "--no-cvxopt") {
+      run_cvxopt = false;
+    } else {
+      sizes.push_back(std::atoi(argv[k]));
+    }
+  }
+  if (sizes.empty()) sizes = {10, 100, 1000, 5000};
+  const int steps = 20;
+  const std::string dir = (std::filesystem::temp_directory_path() / "concord_bench_qp_centralized").string();
+  std::filesystem::create_directories(dir);
+  struct Exported {
+    int n;
+    std::string file;
+    double objective, time_s;
+  };
+  std::vector<Exported> exported;
+  for (const int n : sizes) {
+    bench::Scene s = bench::MakeScene(n, 11);
+    online::ZbfQpController ctrl;
+    if (ctrl.Setup(n, bench::SceneOptions(n)) != Status::kSolved) return 1;
+    online::SparseQpSolver solver;
+    online::SparseQpResult prev;
+    std::vector<double> warm_ms;
+    std::vector<int> warm_it;
+    int reused = 0, not_solved = 0;
+    double cold_ms = 0.0, cold_setup_ms = 0.0, cold_it = 0;
+    std::size_t rows0 = 0;
+    double fnnz = 0.0;
+    std::vector<Eigen::Vector2d> u(n);
+    for (int k = 0; k <= steps; ++k) {
+      bench::Nominal(s);
+      online::SparseQpProblem qp;
+      if (!ctrl.AssembleCentralized(s.p, s.v, s.u_nom, qp)) return 1;
+      online::SparseQpResult r;
+      if (k == 0) {
+        online::SparseQpSolver cold;
+        r = cold.Solve(qp);
+        cold_ms = r.solve_time_s * 1e3;
+        cold_setup_ms = r.setup_time_s * 1e3;
+        cold_it = r.iterations;
+        rows0 = qp.A.rows();
+        fnnz = r.factor_nonzeros;
+        // Prime the trajectory solver with the same cold solve (not timed again).
+        r = solver.Solve(qp);
+        const std::string f = dir + "/zbf_centralized_n" + std::to_string(n) + ".qp";
+        bench::WriteMmqp(qp, f, "zbf_centralized_n" + std::to_string(n));
+        exported.push_back({n, f, r.objective, cold_ms * 1e-3});
+      } else {
+        online::SparseQpWarmStart w{prev.x, prev.y};
+        if (w.y.size() != qp.A.rows()) w.y = Eigen::VectorXd::Zero(qp.A.rows());  // rows changed: primal only
+        r = solver.Solve(qp, &w);
+        warm_ms.push_back(r.solve_time_s * 1e3);
+        warm_it.push_back(r.iterations);
+        reused += r.analysis_reused;
+      }
+      if (r.status != Status::kSolved) ++not_solved;
+      prev = r;
+      for (int i = 0; i < n; ++i) u[i] = r.x.segment<2>(2 * i);
+      bench::Advance(s, u);
+    }
+    double wm = 0.0, wi = 0.0;
+    for (double t : warm_ms) wm += t;
+    for (int t : warm_it) wi += t;
+    wm /= warm_ms.size();
+    wi /= warm_it.size();
+    std::printf(
+        "centralized ZBF-QP N = %d (%d vars, %zu rows, factor nnz %.0f): cold %.3f ms (%d it, setup %.3f ms); "
+        "warm mean %.3f ms, p99 %.3f ms, %.1f it, analysis reused %d/%d; not kSolved %d\n",
+        n, 2 * n, rows0, fnnz, cold_ms, static_cast<int>(cold_it), cold_setup_ms, wm, bench::Percentile(warm_ms, 0.99),
+        wi, reused, steps, not_solved);
+    std::fflush(stdout);
+  }
+  if (!run_cvxopt) return 0;
+  const std::string script = std::filesystem::path(__FILE__).parent_path().string() + "/qp_cvxopt.py";
+  for (const char* mode : {"", "--tight"}) {
+    for (const Exported& e : exported) {
+      const std::string cmd = "/usr/bin/python3 " + script + " " + mode + " " + e.file;
+      FILE* pipe = popen(cmd.c_str(), "r");
+      char line[512];
+      if (pipe == nullptr || fgets(line, sizeof line, pipe) == nullptr) {
+        std::printf("cvxopt: no output for %s\n", e.file.c_str());
+        if (pipe) pclose(pipe);
+        continue;
+      }
+      pclose(pipe);
+      std::istringstream ss(line);
+      std::string name, status;
+      double obj, t, viol;
+      int it;
+      ss >> name >> status >> obj >> t >> it >> viol;
+      std::printf(
+          "cvxopt solvers.qp %s N = %d: %s, %.3f ms, %d it, max violation %.2e; ratio cvxopt/ours (cold) "
+          "%.1fx; |f_cvxopt − f_ours|/max(1,|f_ours|) %.2e\n",
+          *mode ? "(tight)" : "(default)", e.n, status.c_str(), t * 1e3, it, viol, t / e.time_s,
+          std::abs(obj - e.objective) / std::max(1.0, std::abs(e.objective)));
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
