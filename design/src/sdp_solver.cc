@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -26,21 +28,50 @@ bool BlocksPsd(const Blocks& X) {
   return true;
 }
 
-// Phase-I problem: variables (y, t), minimise t s.t. Σ y_i F_i + t I − F_0 ⪰ 0.
-SdpProblem PhaseOneProblem(const SdpProblem& p) {
+// Phase-I problem: variables (y, t), minimise t s.t. Σ y_i F_i + t I − F_0 ⪰ 0
+// and t + τ ≥ 0 (an extra 1×1 diagonal block: keeps Ipopt's first steps from
+// running t, and with it y, far out).
+SdpProblem PhaseOneProblem(const SdpProblem& p, double tau) {
   SdpProblem q;
   q.block_sizes = p.block_sizes;
+  q.block_sizes.push_back(-1);
   const int m = p.num_variables();
+  const int nb = p.num_blocks();
   q.c = Eigen::VectorXd::Zero(m + 1);
   q.c(m) = 1.0;
   q.F = p.F;
+  q.F[0].entries.push_back({nb, 0, 0, -tau});
   SdpMatrix I;
-  for (int b = 0; b < p.num_blocks(); ++b) {
+  for (int b = 0; b < nb; ++b) {
     for (int k = 0; k < std::abs(p.block_sizes[b]); ++k) I.entries.push_back({b, k, k, 1.0});
   }
+  I.entries.push_back({nb, 0, 0, 1.0});
   q.F.push_back(I);
   return q;
 }
+
+// Cholesky of D H D with D = diag(H)^(-1/2) (Jacobi scaling: the barrier
+// Hessian is badly scaled near the boundary), with a tiny shift if needed.
+class ScaledCholesky {
+ public:
+  explicit ScaledCholesky(const Eigen::MatrixXd& H) {
+    const Eigen::Index m = H.rows();
+    d_ = H.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+    Eigen::MatrixXd S = d_.asDiagonal() * H * d_.asDiagonal();
+    llt_.compute(S);
+    if (llt_.info() != Eigen::Success) llt_.compute(S + 1e-13 * Eigen::MatrixXd::Identity(m, m));
+    ok_ = llt_.info() == Eigen::Success && d_.allFinite();
+  }
+  bool ok() const { return ok_; }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+    return d_.asDiagonal() * llt_.solve((d_.asDiagonal() * b).eval());
+  }
+
+ private:
+  Eigen::VectorXd d_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  bool ok_ = false;
+};
 
 enum class Exit { kTarget, kFeasibleFound, kPrimalInfeasible, kUnbounded, kIterationLimit, kFailure };
 
@@ -52,6 +83,10 @@ struct Run {
   Blocks X;  // last dual estimate
   bool x_corrected = false;
   std::string why;  // reason for kFailure / kIterationLimit
+  double best_score = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best_y;
+  Blocks best_X;
+  bool trace_ = std::getenv("CONCORD_SDP_TRACE") != nullptr;
 
   bool OutOfTime() const { return std::chrono::duration<double>(Clock::now() - start).count() > opt.time_limit_s; }
 
@@ -65,6 +100,7 @@ struct Run {
     if (phase1) stop = [m](const Eigen::VectorXd& v) { return v(m - 1) < 0.0; };
     double tol_factor = 1.0;
     int retries = 0;
+    int failures = 0;
     Eigen::VectorXd g(m), a(m);
     Eigen::MatrixXd H;
     for (;;) {
@@ -90,6 +126,11 @@ struct Run {
       res.ipopt_status = cr.ipopt_status;
       res.ipopt_status_name = cr.ipopt_status_name;
       if (cr.stopped_by_user) return Exit::kFeasibleFound;
+      failures = cr.converged ? 0 : failures + 1;
+      if (failures >= 3) {
+        why = "Ipopt centring failed three times in a row (" + cr.ipopt_status_name + ")";
+        return Exit::kFailure;
+      }
       if (!bar.SetPoint(y)) {
         why = "lost strict feasibility";
         return Exit::kFailure;
@@ -97,20 +138,34 @@ struct Run {
       // Newton step for f_μ at y, corrected dual estimate.
       bar.Gradient(g);
       bar.Hessian(H);
-      Eigen::LLT<Eigen::MatrixXd> llt(H);
-      if (llt.info() != Eigen::Success) {
-        const double reg = 1e-13 * std::max(1e-300, H.diagonal().cwiseAbs().maxCoeff());
-        llt.compute(H + reg * Eigen::MatrixXd::Identity(m, m));
-        if (llt.info() != Eigen::Success) {
-          why = "Hessian not positive definite";
-          return Exit::kFailure;
-        }
+      ScaledCholesky llt(H);
+      if (!llt.ok()) {
+        why = "Hessian not positive definite";
+        return Exit::kFailure;
       }
       const Eigen::VectorXd dN = -llt.solve(g);
       Blocks W = bar.InverseBlocks();
       Blocks WDW = bar.WDW(dN);
       Blocks XN(W.size());
       for (size_t b = 0; b < W.size(); ++b) XN[b] = mu * (W[b] - WDW[b]);
+      // Iterative refinement on the true residual r_i = F_i•X − c_i (the
+      // corrected X is linear in the step: F_i•(μ W D(δ) W) = (Hδ)_i).
+      if (!phase1 && dN.allFinite()) {
+        Eigen::VectorXd r(m);
+        for (int i = 1; i <= m; ++i) r(i - 1) = p.InnerProduct(i, XN) - p.c(i - 1);
+        for (int pass = 0; pass < 2; ++pass) {
+          const Eigen::VectorXd delta = llt.solve(r);
+          if (!delta.allFinite()) break;
+          const Blocks C = bar.WDW(delta);
+          Blocks trial(XN.size());
+          for (size_t b = 0; b < XN.size(); ++b) trial[b] = XN[b] - mu * C[b];
+          Eigen::VectorXd r2(m);
+          for (int i = 1; i <= m; ++i) r2(i - 1) = p.InnerProduct(i, trial) - p.c(i - 1);
+          if (!(r2.norm() < 0.5 * r.norm())) break;
+          XN = std::move(trial);
+          r = r2;
+        }
+      }
       x_corrected = dN.allFinite() && BlocksPsd(XN);
       if (x_corrected) {
         X = std::move(XN);
@@ -124,25 +179,40 @@ struct Run {
           bar.set_trace_bound(bar.trace_bound() * opt.trace_bound_growth);
           continue;  // re-centre at the same μ
         }
-        if (!phase1) return Exit::kUnbounded;
+        if (!phase1) {
+          why = "trace bound active at its largest value";
+          return Exit::kUnbounded;
+        }
       }
       const double pobj = p.c.dot(y);
       const double dobj = p.InnerProduct(0, X);
+      if (trace_) {
+        std::fprintf(stderr,
+                     "[sdp] ph%d it %3d mu %.3e ipopt %2d %-22s corr %d pobj %.10e dobj %.10e tol %.1e R %.1e s %.1e\n",
+                     phase1 ? 1 : 2, res.outer_iterations, mu, cr.iterations, cr.ipopt_status_name.c_str(),
+                     x_corrected ? 1 : 0, pobj, dobj, tol, bar.trace_bound(), bar.slack_trace());
+      }
       if (phase1) {
         // Certificate of primal infeasibility: X ⪰ 0, F_i•X ≈ 0, F_0•X > 0.
         if (dobj > 0.0) {
+          const size_t nb = X.size() - 1;  // without the t ≥ −τ block
           double trX = 0.0;
-          for (const auto& B : X) trX += B.trace();
+          for (size_t b = 0; b < nb; ++b) trX += X[b].trace();
           Eigen::VectorXd r(m - 1);
           for (int i = 1; i < m; ++i) r(i - 1) = p.InnerProduct(i, X);
           if (trX > 0.0 && r.norm() <= opt.infeasibility_tolerance * dobj) {
-            res.primal_infeasibility_certificate = X;
+            res.primal_infeasibility_certificate.assign(X.begin(), X.begin() + nb);
             for (auto& B : res.primal_infeasibility_certificate) B /= trX;
             return Exit::kPrimalInfeasible;
           }
         }
       } else if (x_corrected) {
         const Blocks Z = bar.FBlocks();
+        {
+          const DimacsErrors d = ComputeDimacsErrors(p, y, Z, X);
+          const double score = std::max({d.err[0], std::abs(d.err[4]), std::abs(d.err[5]), d.err[2]});
+          if (!(score >= best_score)) best_score = score, best_y = y, best_X = X;
+        }
         double xz = 0.0;
         for (size_t b = 0; b < Z.size(); ++b) xz += (X[b].array() * Z[b].array()).sum();
         const double denom = 1.0 + std::abs(pobj) + std::abs(dobj);
@@ -249,11 +319,62 @@ std::string SdpResult::Summary() const {
   return os.str();
 }
 
+namespace {
+
+SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& options, bool check_unbounded);
+
+// Solves  minimise cᵀd  s.t.  Σ d_i F_i ⪰ 0,  tr(Σ d_i F_i) ≤ 1  (an SDP of the
+// same form with an extra 1×1 diagonal block). A point with cᵀd < 0 at which
+// Σ d_i F_i is PSD proves that no X is feasible (X ⪰ 0 and F_i•X = c_i would
+// give 0 ≤ (Σ d_i F_i)•X = cᵀd < 0). Returns d scaled to cᵀd = −1.
+bool FindRecessionDirection(const SdpProblem& problem, const SdpSolverOptions& options, Eigen::VectorXd& d,
+                            double& lmin_rel, int& iterations) {
+  const int m = problem.num_variables();
+  const int nb = problem.num_blocks();
+  SdpProblem q;
+  q.block_sizes = problem.block_sizes;
+  q.block_sizes.push_back(-1);
+  q.c = problem.c;
+  q.F.assign(m + 1, SdpMatrix{});
+  q.F[0].entries.push_back({nb, 0, 0, -1.0});
+  for (int i = 1; i <= m; ++i) {
+    q.F[i] = problem.F[i];
+    double tr = 0.0;
+    for (const SdpEntry& e : problem.F[i].entries) {
+      if (e.row == e.col) tr += e.value;
+    }
+    if (tr != 0.0) q.F[i].entries.push_back({nb, 0, 0, -tr});
+  }
+  SdpSolverOptions o = options;
+  const SdpResult r = SolveSdpImpl(q, o, false);
+  iterations = r.iterations;
+  if (r.y.size() != m) return false;
+  const double cd = problem.c.dot(r.y);
+  if (!(cd < -options.infeasibility_tolerance * (1.0 + problem.c.lpNorm<1>()))) return false;
+  d = r.y / -cd;
+  const Blocks D = problem.EvaluateLinear(d);
+  double nrm = 0.0;
+  for (const auto& B : D) nrm += B.squaredNorm();
+  nrm = std::sqrt(nrm);
+  if (!(nrm > 0.0)) return false;
+  const double lmin = MinEigenvalue(D);
+  lmin_rel = lmin / nrm;
+  return lmin >= -options.infeasibility_tolerance * nrm;
+}
+
+}  // namespace
+
 SdpResult SolveSdp(const SdpProblem& problem, const SdpSolverOptions& options) {
   problem.Validate();
   options.Validate();
+  return SolveSdpImpl(problem, options, true);
+}
+
+namespace {
+
+SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& options, bool check_unbounded) {
   SdpResult res;
-  Run run{options, Clock::now(), res, IpoptCentring{}, {}, false, {}};
+  Run run{options, Clock::now(), res, IpoptCentring{}, {}, false, {}, std::numeric_limits<double>::infinity(), {}, {}};
   const int m = problem.num_variables();
   auto finish = [&]() {
     res.solve_time_s = std::chrono::duration<double>(Clock::now() - run.start).count();
@@ -267,17 +388,19 @@ SdpResult SolveSdp(const SdpProblem& problem, const SdpSolverOptions& options) {
 
   // ---- Phase I: a strictly feasible y.
   Eigen::VectorXd y = Eigen::VectorXd::Zero(m);
+  double phase1_base = 0.0;  // trace scale of the phase-I start (0: no phase I)
   SdpBarrier bar(problem);
   if (!bar.SetPoint(y)) {
-    const SdpProblem p1 = PhaseOneProblem(problem);
-    SdpBarrier bar1(p1);
     const double lmin = MinEigenvalue(problem.EvaluateF(y));
     Eigen::VectorXd z = Eigen::VectorXd::Zero(m + 1);
     z(m) = 1.1 * std::max(0.0, -lmin) + 1.0;
+    const SdpProblem p1 = PhaseOneProblem(problem, z(m));
+    SdpBarrier bar1(p1);
     bar1.SetPoint(z);
     double tr0 = 0.0;
     for (const auto& B : bar1.FBlocks()) tr0 += B.trace();
     const double base1 = std::max(1.0, tr0);
+    phase1_base = base1;
     bar1.set_trace_bound(options.trace_bound_factor * base1);
     if (!bar1.SetPoint(z)) {
       res.message = "phase I start not strictly feasible";
@@ -309,40 +432,43 @@ SdpResult SolveSdp(const SdpProblem& problem, const SdpSolverOptions& options) {
   // ---- Phase II.
   double tr0 = 0.0;
   for (const auto& B : bar.FBlocks()) tr0 += B.trace();
-  const double base = std::max(1.0, tr0);
+  // The trace scale of the problem: from the phase-I start when phase I ran
+  // (its end point may be far out), else from F(0).
+  const double base = phase1_base > 0.0 ? std::max(phase1_base, std::min(tr0, 10.0 * phase1_base)) : std::max(1.0, tr0);
   bar.set_trace_bound(options.trace_bound_factor * base);
+  while (!bar.SetPoint(y) && bar.trace_bound() < options.trace_bound_max_factor * base) {
+    bar.set_trace_bound(bar.trace_bound() * 10.0);
+  }
   if (!bar.SetPoint(y)) bar.set_trace_bound(10.0 * options.trace_bound_factor * base), bar.SetPoint(y);
   Eigen::VectorXd a(m);
   bar.BarrierGradient(a);
   double mu = a.squaredNorm() > 0.0 ? problem.c.dot(a) / a.squaredNorm() : 0.0;
   const double mu_floor = (1.0 + std::abs(problem.c.dot(y))) / problem.total_dimension();
   if (!(mu > 1e-3 * mu_floor)) mu = mu_floor;
-  const Eigen::VectorXd y0 = y;
   const Exit e = run.Follow(problem, bar, y, mu, false, base);
   res.mu = mu;
-  if (e == Exit::kUnbounded) {
-    Eigen::VectorXd d = y - y0;
-    const double cd = problem.c.dot(d);
-    if (cd < 0.0) {
-      d /= -cd;
-      const Blocks D = problem.EvaluateLinear(d);
-      double nrm = 0.0;
-      for (const auto& B : D) nrm += B.squaredNorm();
-      nrm = std::sqrt(nrm);
-      const double lmin = MinEigenvalue(D);
-      if (lmin >= -options.infeasibility_tolerance * nrm) {
-        res.status = Status::kDualInfeasible;
-        res.dual_infeasibility_certificate = d;
-        res.y = y;
-        res.primal_objective = problem.c.dot(y);
-        res.message =
-            "primal unbounded: d with Σ d_i F_i ⪰ 0 (λ_min/‖·‖_F = " + std::to_string(lmin / nrm) + "), cᵀd = −1";
-        return finish();
-      }
+  if (check_unbounded && e != Exit::kTarget) {
+    // The run ended without an optimum: look for a proof of unboundedness.
+    Eigen::VectorXd d;
+    double lmin_rel = 0.0;
+    int extra = 0;
+    const bool found = FindRecessionDirection(problem, options, d, lmin_rel, extra);
+    res.iterations += extra;
+    if (found) {
+      res.status = Status::kDualInfeasible;
+      res.dual_infeasibility_certificate = d;
+      res.y = y;
+      res.primal_objective = problem.c.dot(y);
+      res.message = "primal unbounded: d with Σ d_i F_i ⪰ 0 (λ_min/‖·‖_F = " + std::to_string(lmin_rel) +
+                    "), cᵀd = −1, so no feasible X exists";
+      return finish();
     }
-    run.why = "trace bound active without an unboundedness certificate";
   }
-  if (!run.X.empty()) FillPoint(problem, y, run.X, res);
+  if (e == Exit::kTarget || run.best_X.empty()) {
+    if (!run.X.empty()) FillPoint(problem, y, run.X, res);
+  } else {
+    FillPoint(problem, run.best_y, run.best_X, res);  // the best corrected point seen on the path
+  }
   if (res.dimacs_valid && res.dimacs.Within(options.optimal_tolerance, options.cone_tolerance)) {
     res.status = Status::kSolved;
   } else if (res.dimacs_valid && res.dimacs.Within(options.inaccurate_tolerance, options.inaccurate_tolerance)) {
@@ -355,5 +481,7 @@ SdpResult SolveSdp(const SdpProblem& problem, const SdpSolverOptions& options) {
   }
   return finish();
 }
+
+}  // namespace
 
 }  // namespace concord::design
