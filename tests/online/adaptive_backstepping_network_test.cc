@@ -151,19 +151,23 @@ TEST(AdaptiveBacksteppingNetwork, FirstEventsAgreeWithFineFixedStepSimulation) {
 }
 
 TEST(AdaptiveBacksteppingNetwork, ThesisScenarioApproachesConsensusWithFewUpdates) {
-  const auto agents = ThesisAgents();
+  // Horizon 40 s (the thesis states none; NOTES.md: at least 30 s).
+  auto agents = ThesisAgents();
   AdaptiveBacksteppingNetworkOptions o;
-  o.horizon_s = 15.0;
+  o.horizon_s = 40.0;
   const auto r = SimulateAdaptiveBacksteppingNetwork(models::MakeComplete(4, true), agents, o);
-  std::printf("%s\n", r.Summary().c_str());
+  std::printf("thesis ch3, with dalpha/dz: %s\n", r.Summary().c_str());
   ASSERT_EQ(r.status, Status::kSolved) << r.Summary();
   EXPECT_TRUE(r.all_finite);
   EXPECT_EQ(r.controller_failures, 0);
-  // Initial spread of the outputs is 0.9 rad (−0.4 … 0.5).
-  EXPECT_LT(r.final_output_disagreement, 0.05) << r.Summary();
-  EXPECT_LT(r.total_events, r.periodic_updates / 5) << r.Summary();
+  // Initial spread of the outputs is 0.9 rad (−0.4 … 0.5); NOTES.md: the spread
+  // stalls around 1e-4–1e-3 rad under gravity until η_i has decayed.
+  EXPECT_LT(r.final_output_disagreement, 5e-3) << r.Summary();
+  EXPECT_LT(r.max_output_disagreement_last_second, 5e-3) << r.Summary();
+  EXPECT_LT(r.total_events, r.periodic_updates / 20) << r.Summary();
   EXPECT_GT(r.min_inter_event_s, 0.0);
   EXPECT_LE(r.max_event_bracket_s, o.event_time_tolerance_s);
+  EXPECT_EQ(r.unconverged_event_locations, 0);
   // Event times are located, not on a grid: some lie off the 1 ms grid.
   int off_grid = 0;
   for (const auto& a : r.agents) {
@@ -172,6 +176,13 @@ TEST(AdaptiveBacksteppingNetwork, ThesisScenarioApproachesConsensusWithFewUpdate
     }
   }
   EXPECT_GT(off_grid, 0);
+
+  // As printed (without (∂α_{i,1}/∂z_i) ż_i): also converges (NOTES.md).
+  for (auto& a : agents) a.controller.include_auxiliary_derivative = false;
+  const auto q = SimulateAdaptiveBacksteppingNetwork(models::MakeComplete(4, true), agents, o);
+  std::printf("thesis ch3, as printed:     %s\n", q.Summary().c_str());
+  ASSERT_EQ(q.status, Status::kSolved) << q.Summary();
+  EXPECT_LT(q.final_output_disagreement, 5e-3) << q.Summary();
 }
 
 // Third-order agents (3.1) with n = 3: φ_1 = (sin x_1, 0), φ_2 = 0,
