@@ -185,6 +185,66 @@ TEST(AdaptiveBacksteppingNetwork, ThesisScenarioApproachesConsensusWithFewUpdate
   EXPECT_LT(q.final_output_disagreement, 5e-3) << q.Summary();
 }
 
+TEST(AdaptiveBacksteppingNetwork, SampledDataLoopThroughStepAndMessages) {
+  // The embedded use: each agent's controller is stepped every 1 ms through
+  // AgentController::Step() with its in-neighbours' latest messages
+  // (WriteMessage()), its own state kept inside (forward Euler between
+  // calls); the trigger is checked at the samples; plants by RK4 with the
+  // actuator output held over the period.
+  const auto agents = ThesisAgents();
+  std::vector<AdaptiveBacksteppingController> ctl(4);
+  std::vector<models::BacklashHysteresis> hyst;
+  for (int i = 0; i < 4; ++i) {
+    std::vector<AdaptiveBacksteppingController::Neighbour> nbs;
+    for (int j = 0; j < 4; ++j) {
+      if (j != i) nbs.push_back({j, agents[j].regressor});
+    }
+    ASSERT_EQ(ctl[i].Setup(agents[i].controller, agents[i].regressor, nbs), Status::kSolved);
+    hyst.emplace_back(agents[i].hysteresis);
+    hyst.back().Reset(0.0, 0.0);
+  }
+  std::vector<Eigen::VectorXd> x(4), msg(4, Eigen::VectorXd::Zero(2));
+  for (int i = 0; i < 4; ++i) x[i] = agents[i].x0;
+  for (int i = 0; i < 4; ++i) msg[i] = x[i];
+  const double h = 1e-3;
+  double u_act[4] = {0, 0, 0, 0}, w_prev[4] = {0, 0, 0, 0};
+  Eigen::VectorXd u(1);
+  for (int k = 0; k <= 20000; ++k) {
+    const double t = k * h;
+    for (int i = 0; i < 4; ++i) {
+      std::vector<NeighbourMessage> m;
+      for (int j = 0; j < 4; ++j) {
+        if (j != i) m.push_back({j, 1.0, msg[j].data()});
+      }
+      AgentInputs in;
+      in.time_s = t;
+      in.state = x[i].data();
+      in.neighbours = m;
+      ASSERT_EQ(ctl[i].Step(in, u), Status::kSolved) << "t = " << t;
+      if (k == 0 || u[0] != w_prev[i]) u_act[i] = hyst[i].Advance(u[0]);  // jump (3.3) at an event
+      w_prev[i] = u[0];
+    }
+    for (int i = 0; i < 4; ++i) ctl[i].WriteMessage(msg[i]);
+    for (int i = 0; i < 4; ++i) {  // RK4 over [t, t + h] with u held
+      const Eigen::VectorXd ui = Eigen::VectorXd::Constant(1, u_act[i]);
+      auto f = [&](double s, const Eigen::VectorXd& xs) { return agents[i].plant->Derivative(s, xs, ui); };
+      const Eigen::VectorXd k1 = f(t, x[i]), k2 = f(t + h / 2, x[i] + h / 2 * k1), k3 = f(t + h / 2, x[i] + h / 2 * k2),
+                            k4 = f(t + h, x[i] + h * k3);
+      x[i] += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+  }
+  double lo = 1e9, hi = -1e9;
+  long events = 0;
+  for (int i = 0; i < 4; ++i) {
+    lo = std::min(lo, x[i][0]);
+    hi = std::max(hi, x[i][0]);
+    events += ctl[i].trigger().events();
+  }
+  std::printf("sampled-data loop (1 ms, 20 s): output spread %.3g, %ld events vs 80004 samples\n", hi - lo, events);
+  EXPECT_LT(hi - lo, 5e-3);
+  EXPECT_LT(events, 80004 / 20);
+}
+
 // Third-order agents (3.1) with n = 3: φ_1 = (sin x_1, 0), φ_2 = 0,
 // φ_3 = (0, sin x_2), θ_i = (0.4, −0.6)·(1 + 0.1 i), b_i = 1 + 0.2 i,
 // d_i = 0.1 sin t; hysteresis with c > H; complete digraph on three agents.
