@@ -1,0 +1,63 @@
+# Chapter 2, Section 2.4: six two-stage chemical reactors (2.31) with a
+# time-varying state delay and a disturbance, on the ring of Fig. 2.1,
+# event-triggered integral sliding-mode scaled consensus (Theorem 2.1).
+# Format: docs/problem_format.md. Choices the thesis leaves open are marked
+# "CHOICE" (see ../shared/thesis/NOTES.md).
+name: thesis_ch2
+chapter: 2
+description: >-
+  Six reactors (2.31) on the undirected ring of Fig. 2.1 (Laplacian printed in
+  Section 2.4, eigenvalues 0, 1, 1, 3, 3, 4), scales 0.5, 0.8, 0.4, 0.3, 0.6,
+  0.9, event threshold 0.8, delay bound 1. A is the printed (2.31) (0.65 in
+  the (1,2) entry; the first-order discretisation of (2.30) gives 0.7).
+
+time:
+  step_s: 0.1        # T = 0.1 s of (2.31)
+  steps: 100         # CHOICE: 100 steps (10 s); the thesis gives no horizon
+
+model:
+  kind: linear_delay_discrete
+  A:  [[-0.91, 0.65], [0.0, -0.73]]     # printed (2.31)
+  Ad: [[0.0, 0.0], [0.1, 0.06]]
+  B:  [[0.0], [0.12]]
+  D:  [[0.05], [0.09]]
+  # CHOICE: D is 2x1 but two signals w_i1 = |sin k|, w_i2 = |cos k| are
+  # given; one channel, w_i(k) = |sin k| (NOTES.md pins this for (2.19)).
+  disturbance: [abs_sin_k]
+  # d(k) = |sin k| is real; CHOICE: d(k) = round(|sin k|) in {0, 1} steps,
+  # delay_max_steps = floor(tau_M) = 1.
+  delay_profile: abs_sin_k
+  delay_rounding: round
+  delay_max_steps: 1
+  history_value: 1.0   # CHOICE: x_i(k) = x_i(0) for k < 0
+  reactor_2_30: {theta1: 10, theta2: 4, k1: 19, k2: 17, R1: 0.5, R2: 0.3, V1: 0.1, V2: 0.5, F2: 0.6,
+                 delta1: 0.5, delta2: 0.9, sample_period_s: 0.1}
+
+# "randomly selected within [-1, 1]": CHOICE numpy default_rng(2026).uniform(-1, 1), rounded to 3 digits
+agents:
+  - x0: [-0.642, 0.280]
+  - x0: [-0.065, -0.259]
+  - x0: [-0.290, 0.581]
+  - x0: [0.810, -0.645]
+  - x0: [0.306, -0.403]
+  - x0: [0.934, 0.840]
+
+graph:                # Fig. 2.1: the ring 1-2-3-4-5-6-1 (agents numbered from 0 here)
+  directed: false
+  edges: [[0, 1], [1, 2], [2, 3], [3, 4], [4, 5], [5, 0]]
+
+controller:
+  kind: ismc_event_triggered
+  scales: [0.5, 0.8, 0.4, 0.3, 0.6, 0.9]   # alpha_i of Section 2.4
+  epsilon: 0.8                              # event threshold of Section 2.4
+  Omega: [[0.2]]            # CHOICE: not given in the thesis
+  phi: 0.05                 # CHOICE: boundary layer of sat(.), not given
+  disturbance_bound: 1.0    # CHOICE: |w_i(k)| = |sin k| <= 1
+  thesis_K: [[-0.3525, 0.1705]]   # printed in Section 2.4 (not reproduced, NOTES.md)
+  thesis_gamma: 0.17
+
+design:
+  epsilon: 0.8        # threshold of Section 2.4
+  tau_max: 1.0        # tau_M = 1 of Section 2.4
+  M: pseudo_inverse   # CHOICE: M = (B^T B)^-1 B^T (NOTES.md)
+  eigenvalues: extreme

@@ -1,0 +1,61 @@
+#pragma once
+// A results folder: CSV time series (header row, time column first),
+// summary.json, SVG figures (svg_plot.h) and an index.html that shows the
+// figures and the summary table. Viewable offline.
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "concord/problems/svg_plot.h"
+
+namespace concord::problems {
+
+// Columns of equal length; the first is time.
+struct TimeSeriesTable {
+  std::vector<std::string> columns;       // e.g. {"t_s", "x_0_1", "x_0_2", …}
+  std::vector<std::vector<double>> rows;  // each of columns.size() values
+
+  // Appends a row; throws std::invalid_argument when its length is wrong.
+  void AddRow(std::vector<double> row);
+  // Column by name (throws std::out_of_range).
+  std::vector<double> Column(const std::string& name) const;
+};
+
+class ResultsWriter {
+ public:
+  // Creates `dir` (and parents). Throws std::runtime_error on failure.
+  explicit ResultsWriter(std::filesystem::path dir, std::string title = "");
+
+  const std::filesystem::path& dir() const { return dir_; }
+
+  // DIR/<name>.csv; full double precision (17 significant digits); `every`
+  // keeps every k-th row (the last row is always kept).
+  void WriteCsv(const std::string& name, const TimeSeriesTable& table, int every = 1);
+  // DIR/<name>.svg, listed in index.html with its caption.
+  void WriteFigure(const std::string& name, const std::vector<PlotSeries>& series, const PlotOptions& options,
+                   const std::string& caption = "");
+  // DIR/summary.json (pretty-printed).
+  void WriteSummary(const nlohmann::json& summary);
+  // DIR/index.html: title, the summary as a table (nested objects flattened
+  // to dotted names), the figures, links to the CSV files. Call last.
+  void WriteIndex(const std::string& notes_html = "");
+
+  const std::vector<std::string>& figures() const { return figures_; }
+  const std::vector<std::string>& csv_files() const { return csv_files_; }
+
+ private:
+  std::filesystem::path dir_;
+  std::string title_;
+  nlohmann::json summary_;
+  std::vector<std::string> figures_, captions_, csv_files_;
+};
+
+// HTML-escapes text.
+std::string HtmlEscape(const std::string& text);
+// A flat name → value table of a JSON object (nested objects as dotted
+// names, arrays of ≤ 12 scalars inline, longer arrays summarised).
+std::string JsonToHtmlTable(const nlohmann::json& object);
+
+}  // namespace concord::problems

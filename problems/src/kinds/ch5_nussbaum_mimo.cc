@@ -1,0 +1,48 @@
+// Controller kind `nussbaum_mimo` (Chapter 5): MIMO leader-follower consensus
+// with unknown control directions (Nussbaum gains) and time-varying
+// asymmetric output constraints. Issue 9 extends this schema.
+
+#include "concord/problems/scenario_registry.h"
+#include "kinds/rbf_schema.h"
+
+namespace concord::problems {
+namespace {
+
+const bool kRegistered = [] {
+  ControllerKind k;
+  k.name = "nussbaum_mimo";
+  k.chapter = 5;
+  k.title = "Nussbaum-gain MIMO leader-follower consensus under time-varying asymmetric output constraints";
+  k.model_kinds = {"mimo_strict_feedback"};
+  k.graph_requirement = GraphRequirement::kSpanningTreeFromLeader;
+  k.needs_leader = true;
+  k.design_issue = 0;
+  k.simulate_issue = 9;
+  Schema& c = k.controller;
+  c.Map("k_a", SinusoidSignalSchema("q", "lower bounds k_{a,i,1k}(t)"),
+        "x_{i,1k} > −k_{a,k}(t) (5.32), q = number of outputs")
+      .Required();
+  c.Map("k_b", SinusoidSignalSchema("q", "upper bounds k_{b,i,1k}(t)"), "x_{i,1k} < k_{b,k}(t) (5.32)").Required();
+  c.Vector("k_a_bar", "q", "k̄_{a,i,1k} of (5.3)").Required();
+  c.Vector("k_b_bar", "q", "k̄_{b,i,1k} of (5.3)").Required();
+  c.Number("zeta0", "initial Nussbaum argument ζ_i(0) (5.13)").Required();
+  c.String("nussbaum",
+           "N(ζ): zeta2_sin = ζ² sin ζ (the thesis'), zeta2_cos = ζ² cos ζ, exp_zeta2_cos = e^{ζ²} cos(πζ/2)")
+      .Choices({"zeta2_sin", "zeta2_cos", "exp_zeta2_cos"})
+      .Default("zeta2_sin");
+  c.Vector("kappa", "any", "κ_{i,1}, …, κ_{i,p}").Positive().Required();
+  c.Vector("lambda", "any", "λ_{i,1}, …, λ_{i,p}").Positive().Required();
+  c.Vector("mu", "any", "μ_{i,1}, …, μ_{i,p}").Positive().Required();
+  Schema filter("sliding-mode integral filter (5.19)");
+  filter.Vector("rho", "any", "ρ_{i,k}").Positive().Required();
+  filter.Vector("k", "any", "k_{i,k}").Positive().Required();
+  filter.Vector("beta", "any", "β_{i,k}").Positive().Required();
+  c.Map("filter", filter, "the filter (5.19) that replaces the virtual controls' derivatives").Required();
+  c.Map("rbf", internal::RbfSchema(), "RBF network W_iᵀφ(Z_i)").Required();
+  c.Matrix("g_p1", "q", "any", "case 2: the known full-row-rank factor g_{p1} of g = g_{p1} g_{p2} (Assumption 5.7)")
+      .DefaultDoc("absent (case 1)");
+  return RegisterControllerKind(std::move(k));
+}();
+
+}  // namespace
+}  // namespace concord::problems

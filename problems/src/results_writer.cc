@@ -1,0 +1,167 @@
+#include "concord/problems/results_writer.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace concord::problems {
+
+void TimeSeriesTable::AddRow(std::vector<double> row) {
+  if (row.size() != columns.size())
+    throw std::invalid_argument("TimeSeriesTable::AddRow expects " + std::to_string(columns.size()) + " values, got " +
+                                std::to_string(row.size()));
+  rows.push_back(std::move(row));
+}
+
+std::vector<double> TimeSeriesTable::Column(const std::string& name) const {
+  for (size_t c = 0; c < columns.size(); ++c) {
+    if (columns[c] != name) continue;
+    std::vector<double> out;
+    out.reserve(rows.size());
+    for (const auto& r : rows) out.push_back(r[c]);
+    return out;
+  }
+  throw std::out_of_range("TimeSeriesTable: no column '" + name + "'");
+}
+
+std::string HtmlEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+std::string ValueText(const nlohmann::json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) {
+    std::ostringstream s;
+    s << std::setprecision(6) << v.get<double>();
+    return s.str();
+  }
+  if (v.is_array()) {
+    bool scalars = v.size() <= 12;
+    for (const auto& e : v) scalars = scalars && !e.is_structured();
+    if (!scalars) {
+      std::string summary = "[";
+      summary.append(std::to_string(v.size())).append(" entries]");
+      return summary;
+    }
+    std::string out = "[";
+    for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + ValueText(v[i]);
+    return out + "]";
+  }
+  return v.dump();
+}
+
+void Flatten(const nlohmann::json& obj, const std::string& prefix,
+             std::vector<std::pair<std::string, std::string>>& out) {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    const std::string name = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it->is_object()) {
+      Flatten(*it, name, out);
+    } else {
+      out.emplace_back(name, ValueText(*it));
+    }
+  }
+}
+
+void WriteText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
+  out << text;
+  if (!out) throw std::runtime_error("write failed for '" + path.string() + "'");
+}
+
+}  // namespace
+
+std::string JsonToHtmlTable(const nlohmann::json& object) {
+  std::vector<std::pair<std::string, std::string>> rows;
+  if (object.is_object()) Flatten(object, "", rows);
+  std::ostringstream s;
+  s << "<table>\n<tr><th>metric</th><th>value</th></tr>\n";
+  for (const auto& [k, v] : rows) s << "<tr><td>" << HtmlEscape(k) << "</td><td>" << HtmlEscape(v) << "</td></tr>\n";
+  s << "</table>\n";
+  return s.str();
+}
+
+ResultsWriter::ResultsWriter(std::filesystem::path dir, std::string title)
+    : dir_(std::move(dir)), title_(std::move(title)) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec || !std::filesystem::is_directory(dir_))
+    throw std::runtime_error("cannot create results folder '" + dir_.string() + "': " + ec.message());
+  if (title_.empty()) title_ = dir_.filename().string();
+}
+
+void ResultsWriter::WriteCsv(const std::string& name, const TimeSeriesTable& table, int every) {
+  std::ostringstream s;
+  for (size_t c = 0; c < table.columns.size(); ++c) s << (c ? "," : "") << table.columns[c];
+  s << "\n" << std::setprecision(17);
+  every = std::max(1, every);
+  for (size_t r = 0; r < table.rows.size(); ++r) {
+    if (r % every != 0 && r + 1 != table.rows.size()) continue;
+    for (size_t c = 0; c < table.rows[r].size(); ++c) s << (c ? "," : "") << table.rows[r][c];
+    s << "\n";
+  }
+  WriteText(dir_ / (name + ".csv"), s.str());
+  csv_files_.push_back(name + ".csv");
+}
+
+void ResultsWriter::WriteFigure(const std::string& name, const std::vector<PlotSeries>& series,
+                                const PlotOptions& options, const std::string& caption) {
+  WriteSvgPlot((dir_ / (name + ".svg")).string(), series, options);
+  figures_.push_back(name + ".svg");
+  captions_.push_back(caption.empty() ? options.title : caption);
+}
+
+void ResultsWriter::WriteSummary(const nlohmann::json& summary) {
+  summary_ = summary;
+  WriteText(dir_ / "summary.json", summary.dump(2) + "\n");
+}
+
+void ResultsWriter::WriteIndex(const std::string& notes_html) {
+  std::ostringstream s;
+  s << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << HtmlEscape(title_) << "</title>\n"
+    << "<style>body{font-family:sans-serif;max-width:1100px;margin:1em auto}table{border-collapse:collapse}"
+       "td,th{border:1px solid #ccc;padding:2px 8px;text-align:left}figure{display:inline-block;margin:8px}"
+       "</style></head><body>\n<h1>"
+    << HtmlEscape(title_) << "</h1>\n"
+    << notes_html;
+  if (!summary_.is_null())
+    s << "<h2>Summary</h2>\n" << JsonToHtmlTable(summary_) << "<p><a href=\"summary.json\">summary.json</a></p>\n";
+  if (!figures_.empty()) {
+    s << "<h2>Figures</h2>\n";
+    for (size_t i = 0; i < figures_.size(); ++i)
+      s << "<figure><img src=\"" << HtmlEscape(figures_[i]) << "\" alt=\"" << HtmlEscape(captions_[i])
+        << "\"><figcaption>" << HtmlEscape(captions_[i]) << "</figcaption></figure>\n";
+  }
+  if (!csv_files_.empty()) {
+    s << "<h2>Time series</h2>\n<ul>\n";
+    for (const auto& f : csv_files_) s << "<li><a href=\"" << HtmlEscape(f) << "\">" << HtmlEscape(f) << "</a></li>\n";
+    s << "</ul>\n";
+  }
+  s << "</body></html>\n";
+  WriteText(dir_ / "index.html", s.str());
+}
+
+}  // namespace concord::problems
