@@ -30,6 +30,14 @@ const bool kRegistered = [] {
   c.Number("delta", "δ_i").Positive().Required();
   c.Number("epsilon", "ε_i").Positive().Required();
   c.Map("rbf", internal::RbfSchema(), "RBF network of Section 4.4").Required();
+  // Not given by the thesis (issue 8; see rbfnn_fault_tolerant_controller.h).
+  c.Number("theta_hat0", "initial estimate θ̂_i(0) of (4.13)").NonNegative().Default(0.0);
+  c.Number("vartheta_hat0", "initial estimate ϑ̂_i(0) of (4.33) (estimates 1/λ_i > 0)").Default(1.0);
+  c.String("last_step_coupling",
+           "coupling term of (4.26) for n = 2: lyapunov = (d_i + b_i)ψ_{i,1} z_{i,1} (cancels the cross term of "
+           "(4.15)); as_printed = z_{i,1}")
+      .Choices({"lyapunov", "as_printed"})
+      .Default("lyapunov");
   return RegisterControllerKind(std::move(k));
 }();
 
