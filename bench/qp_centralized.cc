@@ -2,7 +2,7 @@
 // of issue 6, N = 10, 100, 1000, 5000: cold (fresh solver: pattern, CHOLMOD
 // analysis, factorisations) and warm along 20 steps (same solver, previous
 // solution as start, analysis reused while the neighbour pairs do not
-// change), tolerance 1e-9 relative (SparseQpOptions::tolerance). The scene
+// change; `--steps K` for another number of steps), tolerance 1e-9 relative (SparseQpOptions::tolerance). The scene
 // moves with the centralized solution applied (zero-order hold, 0.01 s).
 // The step-0 QPs are exported and solved by cvxopt's solvers.qp
 // (bench/qp_cvxopt.py) in the same run, with time ratios and objective
@@ -18,15 +18,17 @@ using namespace concord;
 int main(int argc, char** argv) {
   std::vector<int> sizes;
   bool run_cvxopt = true;
+  int steps = 20;
   for (int k = 1; k < argc; ++k) {
     if (std::string(argv[k]) == "--no-cvxopt") {
       run_cvxopt = false;
+    } else if (std::string(argv[k]) == "--steps" && k + 1 < argc) {
+      steps = std::atoi(argv[++k]);
     } else {
       sizes.push_back(std::atoi(argv[k]));
     }
   }
   if (sizes.empty()) sizes = {10, 100, 1000, 5000};
-  const int steps = 20;
   const std::string dir = (std::filesystem::temp_directory_path() / "concord_bench_qp_centralized").string();
   std::filesystem::create_directories(dir);
   struct Exported {

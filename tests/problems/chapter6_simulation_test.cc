@@ -1,0 +1,139 @@
+// The Chapter 6 scenario runner (problems/src/chapter6_simulation.cc): the
+// Section 6.4 scenario (two robots, two static obstacles) and a circle swap
+// of N = 100 robots. Safety over the whole run — min_barrier ≥ 0 and
+// min_clearance ≥ 0, sampled at every control step and at the integrator's
+// sub-steps in between — and arrival within the stated goal tolerance.
+//
+// The scenarios are written inline (the shipped problems/data/*ch6*.yaml
+// files belong to the problems issue); their numbers are the thesis' where
+// it gives them (x_i(0), α = 1, β = 0.5, D_s = 0.1, γ = 0.1, Q, R of
+// (6.25)–(6.26)) and stated choices otherwise (obstacles, set-point,
+// offsets, graph, T = 0.01 s).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "concord/problems/input_error.h"
+#include "concord/problems/problem_loader.h"
+#include "concord/problems/scenario_registry.h"
+
+namespace concord::problems {
+namespace {
+
+const char* kDesign =
+    "design:\n"
+    "  Q: [[0.05, 0, 0, 0], [0, 0.05, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]\n"
+    "  R: [[1, 0], [0, 1]]\n";
+
+std::string ThesisScenario(const std::string& extra_controller = "") {
+  std::ostringstream y;
+  y << "name: test_thesis_ch6\nchapter: 6\n"
+    << "time: {step_s: 0.01, horizon_s: 40}\n"
+    << "model: {kind: double_integrator, max_acceleration: 1.0, max_speed: 0.5}\n"
+    << "agents:\n  - x0: [0.52, 0.95, 0, 0]\n  - x0: [-0.40, 1.64, 0, 0]\n"
+    << "graph: {directed: false, edges: [[0, 1]], b: [1, 1]}\n"
+    << "leader: {kind: setpoint, value: [0, 0, 0, 0]}\n"
+    << "controller:\n  kind: lqr_zbf_qp\n  safety_distance: 0.1\n  gamma: 0.1\n"
+    << "  offsets: [[0.15, 0], [-0.15, 0]]\n"
+    // CHOICE: each obstacle sits next to a robot's straight path to its goal.
+    << "  obstacles: [{position: [0.36, 0.50], radius: 0.1}, {position: [-0.30, 0.80], radius: 0.1}]\n"
+    << "  goal_tolerance: 0.05\n"
+    << extra_controller << kDesign;
+  return y.str();
+}
+
+std::string SwapScenario(int n, double radius, double horizon_s) {
+  std::ostringstream y;
+  y.precision(17);
+  y << "name: test_swap_n" << n << "\nchapter: 6\n"
+    << "time: {step_s: 0.01, horizon_s: " << horizon_s << "}\n"
+    << "model: {kind: double_integrator, max_acceleration: 1.0, max_speed: 0.5}\n"
+    << "agents:\n";
+  std::ostringstream offsets;
+  for (int i = 0; i < n; ++i) {
+    // Seeded-free deterministic jitter of the angle (0.2 of a slot) breaks the symmetry.
+    const double a = 2 * M_PI * (i + 0.2 * std::sin(7.0 * i)) / n;
+    const double x = radius * std::cos(a), yy = radius * std::sin(a);
+    y << "  - x0: [" << x << ", " << yy << ", 0, 0]\n";
+    offsets << (i ? ", " : "") << "[" << -x << ", " << -yy << "]";
+  }
+  y << "graph: {directed: false, generator: ring, b: [";
+  for (int i = 0; i < n; ++i) y << (i ? ", " : "") << 1;
+  y << "]}\n"
+    << "leader: {kind: setpoint, value: [0, 0, 0, 0]}\n"
+    << "controller:\n  kind: lqr_zbf_qp\n  safety_distance: 0.1\n  gamma: 0.1\n"
+    << "  offsets: [" << offsets.str() << "]\n  goal_tolerance: 0.1\n"
+    << kDesign << "output: {csv_every: 50}\n";
+  return y.str();
+}
+
+nlohmann::json Simulate(const Problem& p, const std::string& tag) {
+  const Simulator* sim = FindSimulator("lqr_zbf_qp");
+  EXPECT_NE(sim, nullptr);
+  SimulateRequest r;
+  r.problem = &p;
+  r.out_dir = std::filesystem::temp_directory_path() / ("concord_ch6_test_" + tag);
+  std::filesystem::create_directories(r.out_dir);
+  const SimulateOutcome out = (*sim)(r);
+  std::printf("%s\n", out.text.c_str());
+  EXPECT_EQ(out.exit_code, 0);
+  EXPECT_TRUE(std::filesystem::exists(r.out_dir / "summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(r.out_dir / "states.csv"));
+  return out.summary;
+}
+
+TEST(Chapter6Simulation, ThesisScenarioIsSafeAndArrives) {
+  for (const char* qp : {"distributed", "centralized"}) {
+    const Problem p = LoadProblemString(ThesisScenario(), {std::string("controller.qp=") + qp});
+    const nlohmann::json s = Simulate(p, std::string("thesis_") + qp);
+    EXPECT_GE(s["min_barrier"].get<double>(), 0.0) << qp;
+    EXPECT_GE(s["min_clearance"].get<double>(), 0.0) << qp;
+    EXPECT_EQ(s["arrived"].get<int>(), 2) << qp;
+    EXPECT_LE(s["final_tracking_error"].get<double>(), 0.05) << qp;
+    EXPECT_LE(s["max_speed_observed"].get<double>(), 0.5 * (1 + 1e-9)) << qp;
+    // The obstacles matter: some barrier became active (h well below its start).
+    EXPECT_LT(s["min_barrier_obstacles"].get<double>(), 0.5) << qp;
+    // The gain is the one of (6.27) (NOTES.md: 0.2236068, 1.2030019).
+    EXPECT_NEAR(s["K"][0][0].get<double>(), 0.2236068, 1e-6);
+    EXPECT_NEAR(s["K"][0][2].get<double>(), 1.2030019, 1e-6);
+  }
+}
+
+TEST(Chapter6Simulation, UnsafeStartIsBadInput) {
+  std::string y = ThesisScenario();
+  const std::string from = "  - x0: [-0.40, 1.64, 0, 0]";
+  y.replace(y.find(from), from.size(), "  - x0: [0.55, 0.95, 0, 0]");
+  const Problem p = LoadProblemString(y);
+  const Simulator* sim = FindSimulator("lqr_zbf_qp");
+  ASSERT_NE(sim, nullptr);
+  SimulateRequest r;
+  r.problem = &p;
+  r.out_dir = std::filesystem::temp_directory_path() / "concord_ch6_test_unsafe";
+  EXPECT_THROW((*sim)(r), InputError);
+}
+
+TEST(Chapter6Simulation, ShortSensingRadiusIsBadInputUnlessAllowed) {
+  const Problem p = LoadProblemString(ThesisScenario("  sensing_radius: 1.0\n"));
+  const Simulator* sim = FindSimulator("lqr_zbf_qp");
+  ASSERT_NE(sim, nullptr);
+  SimulateRequest r;
+  r.problem = &p;
+  r.out_dir = std::filesystem::temp_directory_path() / "concord_ch6_test_short";
+  EXPECT_THROW((*sim)(r), InputError);
+}
+
+TEST(Chapter6Simulation, CircleSwapOfHundredRobotsIsSafe) {
+  const Problem p = LoadProblemString(SwapScenario(100, 4.0, 120.0));
+  const nlohmann::json s = Simulate(p, "swap100");
+  EXPECT_GE(s["min_barrier"].get<double>(), 0.0);
+  EXPECT_GE(s["min_clearance"].get<double>(), 0.0);
+  EXPECT_EQ(s["arrived"].get<int>(), 100);
+}
+
+}  // namespace
+}  // namespace concord::problems
