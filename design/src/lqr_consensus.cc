@@ -1,0 +1,86 @@
+#include "concord/design/lqr_consensus.h"
+
+#include <Eigen/Eigenvalues>
+#include <cstdio>
+#include <stdexcept>
+
+namespace concord::design {
+
+Status LqrConsensusOptions::Validate(std::string* message) const {
+  if (!(coupling_gain_factor > 0.0) || !std::isfinite(coupling_gain_factor)) {
+    if (message) *message = "LqrConsensusOptions.coupling_gain_factor must be finite and > 0";
+    return Status::kInvalidInput;
+  }
+  return riccati.Validate(message);
+}
+
+std::string LqrConsensusResult::Summary() const {
+  char buf[320];
+  std::snprintf(buf, sizeof buf, "LQR consensus: %s, c = %.6g (c_min %.6g), Lemma 6.1 %s (max Re %.6g); %s",
+                std::string(StatusName(status)).c_str(), c, c_min, lemma_6_1_hurwitz ? "Hurwitz" : "NOT Hurwitz",
+                lemma_6_1_max_real_part, riccati.Summary().c_str());
+  return buf;
+}
+
+Eigen::VectorXd ConsensusModeAbscissae(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                       const Eigen::Ref<const Eigen::MatrixXd>& B,
+                                       const Eigen::Ref<const Eigen::MatrixXd>& K, double c,
+                                       const Eigen::Ref<const Eigen::VectorXcd>& eigenvalues) {
+  if (A.rows() != A.cols() || B.rows() != A.rows() || K.rows() != B.cols() || K.cols() != A.rows())
+    throw std::invalid_argument("ConsensusModeAbscissae expects A n×n, B n×m, K m×n, got A " +
+                                std::to_string(A.rows()) + "×" + std::to_string(A.cols()) + ", B " +
+                                std::to_string(B.rows()) + "×" + std::to_string(B.cols()) + ", K " +
+                                std::to_string(K.rows()) + "×" + std::to_string(K.cols()));
+  Eigen::VectorXd abscissa(eigenvalues.size());
+  const Eigen::MatrixXcd Ac = A.cast<std::complex<double>>();
+  const Eigen::MatrixXcd BK = (B * K).cast<std::complex<double>>();
+  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
+    const Eigen::MatrixXcd Mi = Ac - (c * eigenvalues(i)) * BK;  // A − cλ_iBK (Lemma 6.1)
+    Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(Mi, false);
+    abscissa(i) = es.eigenvalues().real().maxCoeff();
+  }
+  return abscissa;
+}
+
+LqrConsensusResult DesignLqrConsensus(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                      const Eigen::Ref<const Eigen::MatrixXd>& B,
+                                      const Eigen::Ref<const Eigen::MatrixXd>& Q,
+                                      const Eigen::Ref<const Eigen::MatrixXd>& R, const models::Graph& graph,
+                                      const LqrConsensusOptions& options) {
+  std::string msg;
+  if (options.Validate(&msg) != Status::kSolved) throw std::invalid_argument("DesignLqrConsensus: " + msg);
+  if (!graph.has_leader())
+    throw std::invalid_argument("DesignLqrConsensus expects a graph with a leader (some pinning b_i > 0)");
+  LqrConsensusResult result;
+  result.eigenvalues = graph.PinnedLaplacianEigenvalues();
+  const double min_re = result.eigenvalues.real().minCoeff();
+  if (!(min_re > 0.0)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "DesignLqrConsensus expects min Re λ_i(L + B) > 0 (the leader reaches every agent), got %.6g",
+                  min_re);
+    throw std::invalid_argument(buf);
+  }
+  result.riccati = SolveContinuousAlgebraicRiccati(A, B, Q, R, options.riccati);  // (6.4)
+  result.K = result.riccati.K;                                                    // (6.7): R⁻¹BᵀP
+  result.P = result.riccati.X;
+  result.c_min = 1.0 / (2.0 * min_re);
+  result.c = options.coupling_gain_factor * result.c_min;
+  if (result.riccati.status != Status::kSolved || result.K.size() == 0) {
+    result.status = result.riccati.status;
+    result.message = "CARE (6.4): " + result.riccati.message;
+    return result;
+  }
+  result.lemma_6_1_abscissa = ConsensusModeAbscissae(A, B, result.K, result.c, result.eigenvalues);
+  result.lemma_6_1_max_real_part = result.lemma_6_1_abscissa.maxCoeff();
+  result.lemma_6_1_hurwitz = result.lemma_6_1_max_real_part < 0.0;
+  if (result.lemma_6_1_hurwitz) {
+    result.status = Status::kSolved;
+  } else {
+    result.status = Status::kNoStabilizingSolution;
+    result.message = "Lemma 6.1 fails: some A − cλ_iBK is not Hurwitz";
+  }
+  return result;
+}
+
+}  // namespace concord::design
