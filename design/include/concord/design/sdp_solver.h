@@ -82,7 +82,7 @@ struct SdpSolverOptions {
   // Wall-clock limit in seconds (kIterationLimit when exceeded).
   double time_limit_s = std::numeric_limits<double>::infinity();
   // Trace bound R = factor · max(1, tr F(y₀)); grown by `growth` while active up to `max_factor`.
-  double trace_bound_factor = 1e2;
+  double trace_bound_factor = 1e4;
   double trace_bound_growth = 1e4;
   double trace_bound_max_factor = 1e12;
   // Relative residual allowed in an infeasibility certificate (see above).
