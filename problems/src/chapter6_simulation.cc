@@ -32,7 +32,8 @@
 // the rotation by −90° (every robot turns right: a roundabout). The barrier
 // constraints are untouched, so safety is unaffected; only the nominal moves.
 //
-// Metrics (summary.json): min_barrier = min h_ij (6.15) over robot pairs
+// Metrics (summary.json): min_barrier = min h_ij (6.15) (continued into the
+// unsafe set as −√(2α(D − ‖Δp‖)) + ḋ, so a violation is a negative number) over robot pairs
 // within the neighbour radius and robot–obstacle pairs (within any distance),
 // over all samples; min_clearance = min (‖Δp‖ − D_s [− obstacle radius]) over
 // the same pairs and samples (pairs beyond the radius have clearance ≥ radius −
@@ -217,6 +218,17 @@ LeaderState Leader(const Problem& p, double t) {
   throw InputError("leader", "the leader signal must have size 4 ([p_r, v_r]) or 2 (p_r)", std::to_string(x.size()));
 }
 
+// h_ij (6.15) extended continuously into the unsafe set ‖Δp‖ < D as
+// −√(2α(D − ‖Δp‖)) + ḋ, so that a violation shows as a negative number.
+double SignedBarrier(const Eigen::Vector2d& pi, const Eigen::Vector2d& vi, const Eigen::Vector2d& pj,
+                     const Eigen::Vector2d& vj, double asum, double D) {
+  const Eigen::Vector2d dp = pi - pj;
+  const double d = dp.norm();
+  const double ddot = d > 0.0 ? dp.dot(vi - vj) / d : 0.0;
+  const double gap = d - D;
+  return (gap >= 0.0 ? std::sqrt(2.0 * asum * gap) : -std::sqrt(-2.0 * asum * gap)) + ddot;
+}
+
 struct Sampler {
   // Min barrier and clearance over pairs within `radius` and all obstacles.
   online::NeighbourGrid grid;
@@ -229,16 +241,15 @@ struct Sampler {
       grid.ForEachNeighbour(i, radius, [&](int j, double d) {
         if (j < i) return;
         min_clear = std::min(min_clear, d - D);
-        const double h = online::BarrierValue(p[i], v[i], p[j], v[j], cfg.alpha[i] + cfg.alpha[j], D);
-        min_h = std::min(min_h, std::isnan(h) ? -kInf : h);
+        min_h = std::min(min_h, SignedBarrier(p[i], v[i], p[j], v[j], cfg.alpha[i] + cfg.alpha[j], D));
       });
       for (const auto& ob : cfg.zbf.obstacles) {
         const double off = D + ob.radius_m;
         const double d = (p[i] - ob.centre).norm();
         min_clear = std::min(min_clear, d - off);
-        const double h = online::BarrierValue(p[i], v[i], ob.centre, Eigen::Vector2d::Zero(), cfg.alpha[i], off);
-        min_h = std::min(min_h, std::isnan(h) ? -kInf : h);
-        min_h_obstacle = std::min(min_h_obstacle, std::isnan(h) ? -kInf : h);
+        const double h = SignedBarrier(p[i], v[i], ob.centre, Eigen::Vector2d::Zero(), cfg.alpha[i], off);
+        min_h = std::min(min_h, h);
+        min_h_obstacle = std::min(min_h_obstacle, h);
       }
     }
   }
@@ -338,11 +349,11 @@ Ch6Run Run(const Problem& p, const std::string& gains_path) {
     std::vector<double> brow = {time, h, cl};
     for (const auto& [i, j] : run.pairs)
       brow.push_back(
-          online::BarrierValue(pos[i], vel[i], pos[j], vel[j], cfg.alpha[i] + cfg.alpha[j], cfg.zbf.safety_distance_m));
+          SignedBarrier(pos[i], vel[i], pos[j], vel[j], cfg.alpha[i] + cfg.alpha[j], cfg.zbf.safety_distance_m));
     for (int i = 0; i < n && n <= 10; ++i)
       for (const auto& ob : cfg.zbf.obstacles)
-        brow.push_back(online::BarrierValue(pos[i], vel[i], ob.centre, Eigen::Vector2d::Zero(), cfg.alpha[i],
-                                            cfg.zbf.safety_distance_m + ob.radius_m));
+        brow.push_back(SignedBarrier(pos[i], vel[i], ob.centre, Eigen::Vector2d::Zero(), cfg.alpha[i],
+                                     cfg.zbf.safety_distance_m + ob.radius_m));
     run.barrier.AddRow(std::move(brow));
     run.t_traj.push_back(time);
     run.trajectory.push_back(pos);
