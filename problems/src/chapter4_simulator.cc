@@ -167,7 +167,11 @@ class ClosedLoop {
       plants_.emplace_back(ReactorParameters(p.agents[i].parameters));
       faults_.push_back(Fault(p.agents[i].parameters, i));
       const nlohmann::json& a = p.agents[i].parameters;
-      const bool enabled = !a.contains("faults_enabled") || a["faults_enabled"].get<bool>();
+      // Off when either the shared `model` section or the agent's entry says
+      // so (the agent schema's default `true` would otherwise mask a shared
+      // `model.faults_enabled: false`).
+      const bool model_enabled = !p.model.contains("faults_enabled") || p.model["faults_enabled"].get<bool>();
+      const bool enabled = model_enabled && (!a.contains("faults_enabled") || a["faults_enabled"].get<bool>());
       faults_enabled_.push_back(enabled);
       if (a.at("g").get<double>() / a.at("v2").get<double>() <= 0.0) {
         throw InputError("agents[" + std::to_string(i) + "].g", "g/v2 must be > 0 (sgn(g_i) = +1 is assumed)", "");
@@ -680,6 +684,7 @@ std::string TextSummary(const nlohmann::json& j) {
 // The problem with every actuator fault switched off.
 Problem WithoutFaults(const Problem& p) {
   Problem q = p;
+  q.model["faults_enabled"] = false;
   for (AgentSpec& a : q.agents) a.parameters["faults_enabled"] = false;
   return q;
 }
