@@ -28,8 +28,9 @@ struct Dim {
   int fixed = -1;
   std::string symbol;
   Dim() = default;
-  Dim(int n) : fixed(n) {}           // NOLINT(google-explicit-constructor)
-  Dim(const char* s) : symbol(s) {}  // NOLINT(google-explicit-constructor)
+  Dim(int n) : fixed(n) {}  // NOLINT(google-explicit-constructor)
+  // "any" means any size; other text is a size symbol.
+  Dim(const char* s) : symbol(std::string(s) == "any" ? "" : s) {}  // NOLINT(google-explicit-constructor)
   bool any() const { return fixed < 0 && symbol.empty(); }
   std::string ToString() const;  // "2", "n", "any"
 };

@@ -1,0 +1,59 @@
+# Chapter 5, Section 5.4, case 2: four non-square (2 outputs, 3 inputs) MIMO
+# strict-feedback agents with unknown control directions and time-varying
+# asymmetric output constraints. Fig. 5.4 (graph) is missing.
+# Format: docs/problem_format.md. "CHOICE" marks what the thesis leaves open.
+name: thesis_ch5_case2
+chapter: 5
+description: >-
+  Case 2 of Section 5.4: g = [2 + 0.2 sin t, 1, 0; 0, 2 + 0.2 sin t, 1],
+  f = [0.2 x11^2 + 0.2 x12 + sin x21, tanh(x22/2) + cos x11],
+  d = [1.2 cos t, sin t]; leader y_r = [1.5 sin t, 1.5 sin t]. Known factor
+  g_p1 = [2 1 0; 0 2 1] (CHOICE), so g = g_p1 g_p2 with the unknown
+  g_p2 = [1 + 0.1 sin t, 0, 0; 0, 1, 0; 0, 0.2 sin t, 1] (not the identity,
+  invertible). Filter, Nussbaum and zeta(0) from case 1 (not given for case 2).
+
+time:
+  step_s: 0.001    # CHOICE: output samples every 1 ms (stiff: NOTES.md)
+  horizon_s: 30    # CHOICE: the thesis gives no horizon
+
+model:
+  kind: mimo_strict_feedback
+  case: case2
+  gain_sign: 1.0
+
+# "randomly selected from (-1.6, 2)": CHOICE numpy default_rng(52).uniform(-1.6, 2, (4, 4))
+# rounded to 3 digits; x0 = [x11, x12, x21, x22].
+agents:
+  - x0: [0.617, 0.467, 0.270, -1.577]
+  - x0: [0.381, 1.886, -0.167, -1.543]
+  - x0: [-0.722, 1.807, 1.626, 0.106]
+  - x0: [-1.178, -1.316, 1.938, -1.368]
+
+graph:              # CHOICE: the same graph as case 1
+  directed: true
+  edges: [[0, 1], [1, 2], [2, 3], [3, 1]]
+  b: [1, 0, 0, 0]
+
+leader:             # y_r = [1.5 sin t, 1.5 sin t]
+  kind: sinusoid
+  offset: [0.0, 0.0]
+  amplitude: [1.5, 1.5]
+  frequency_rad_s: [1.0, 1.0]
+  phase_rad: [0.0, 0.0]
+
+controller:
+  kind: nussbaum_mimo
+  # k_a(t) = [0.2 sin(0.2t) + 2, -0.2 sin(0.3t) + 2]
+  k_a: {offset: [2.0, 2.0], amplitude: [0.2, -0.2], frequency_rad_s: [0.2, 0.3], phase_rad: [0.0, 0.0]}
+  # k_b(t) = [0.2 sin(0.2t) + 2, 0.2 sin(0.2t) + 2]
+  k_b: {offset: [2.0, 2.0], amplitude: [0.2, 0.2], frequency_rad_s: [0.2, 0.2], phase_rad: [0.0, 0.0]}
+  k_a_bar: [-0.2, -0.2]
+  k_b_bar: [-0.2, -0.2]
+  zeta0: 9.738937226128359   # CHOICE: case 1's 3.1 pi
+  nussbaum: zeta2_sin        # CHOICE: case 1's
+  kappa: [10.0, 8.0]         # kappa_{i,1} = 10, kappa_{i,2} = 8
+  lambda: [1.0, 1.0]
+  mu: [0.1, 0.1]
+  filter: {rho: [1.0, 1.0], k: [20.0, 30.0], beta: [1.0, 10.0]}   # CHOICE: case 1's
+  rbf: {nodes: 121, lower: -6.0, upper: 6.0, width: 0.1, layout: diagonal}
+  g_p1: [[2.0, 1.0, 0.0], [0.0, 2.0, 1.0]]   # CHOICE: the known full-row-rank factor
