@@ -15,6 +15,14 @@
 // convention; kEveryStep by default). The unknown −M D w term of (2.8) is
 // not in (2.28) and not used.
 //
+// Choosing Ω, φ, ω̄ (not given in the thesis): with kEveryStep the surface
+// obeys s(k+1) = (I − Ω) s(k) − ρ sat(s(k)) + M D w(k); inside the boundary
+// layer that is s(k+1) = (I − Ω − (ρ/φ) I) s(k) + M D w(k), which contracts
+// only if the spectral radius of I − Ω − (ρ/φ) I is < 1 (scalar: 0 < Ω + ρ/φ < 2).
+// For the reactor (2.31) with M = (BᵀB)⁻¹Bᵀ, ‖M D‖ = 0.75, so ω̄ = 1 and
+// Ω = 0.2 need φ > 0.417; with φ = 0.05 the layer amplifies s by 14.2 and
+// s chatters outside it.
+//
 // Message: x̂_i (state_size() numbers). The delay d(k) is a real number set
 // per step with SetDelay() and turned into an integer by the explicit
 // `delay_rounding` rule (NOTES.md: d(k) = |sin k| is not an integer),
