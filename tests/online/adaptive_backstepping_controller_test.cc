@@ -3,6 +3,11 @@
 // central finite differences and against the hand-derived n = 2 formulas,
 // setup checks, and the allocation-free step.
 
+// The counting operator new/delete below pair malloc with free; GCC 12 at -O2
+// flags the inlined gtest `new TestClass` as mismatched (a false positive for
+// a replaced global operator new).
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 #include "concord/online/adaptive_backstepping_controller.h"
 
 #include <gtest/gtest.h>
