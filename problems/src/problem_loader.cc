@@ -425,6 +425,11 @@ Problem LoadFromText(const std::string& text, const std::vector<std::string>& se
   std::vector<SetOverride> overrides;
   for (const std::string& s : sets) overrides.push_back(ParseSetOverride(s));
   for (const SetOverride& o : overrides) {
+    // time.steps and time.horizon_s are alternatives: setting one replaces the other.
+    if (o.path == "time.steps" || o.path == "time.horizon_s") {
+      YAML::Node time = root["time"];
+      if (time.IsMap()) time.remove(o.path == "time.steps" ? "horizon_s" : "steps");
+    }
     ApplySet(root, o);
     ctx.set_paths.push_back(o.path);
     ctx.set_texts.push_back(o.text);

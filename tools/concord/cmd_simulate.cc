@@ -1,0 +1,77 @@
+// concord simulate PROBLEM.yaml [--gains GAINS.json] --out DIR [--json] [--set …]:
+// runs the online controllers on the problem, dispatched to the simulator
+// that chapter code registered (problems/scenario_registry.h). Without
+// --gains the simulator runs the design first, in process.
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "command.h"
+#include "concord/problems/problem_loader.h"
+#include "concord/problems/progress_reporter.h"
+#include "concord/problems/scenario_registry.h"
+
+namespace concord::tool {
+namespace {
+
+struct SimulateArgs {
+  std::string file;
+  std::string gains;
+  std::string out;
+};
+
+const bool kRegistered = RegisterCommand(
+    {"simulate", 40, [](CLI::App& app, CommonOptions& common) {
+       auto* sub = app.add_subcommand("simulate", "Run the online controllers on a problem; write a results folder");
+       AddCommonOptions(sub, common);
+       auto args = std::make_shared<SimulateArgs>();
+       sub->add_option("PROBLEM", args->file, "problem file (YAML or JSON)")->required();
+       sub->add_option("--gains", args->gains, "gains file from `concord design -o` (default: design in process)");
+       sub->add_option("--out", args->out, "results folder (CSV, summary.json, SVG figures, index.html)")->required();
+       return std::function<int()>([args, &common]() -> int {
+         const problems::Problem problem = problems::LoadProblemFile(args->file, common.sets);
+         const problems::Simulator* simulator = problems::FindSimulator(problem.controller_kind);
+         if (simulator == nullptr) {
+           const problems::ControllerKind* kind = problems::FindControllerKind(problem.controller_kind);
+           std::string message = "controller kind '" + problem.controller_kind + "' has no simulator yet";
+           if (kind != nullptr && kind->simulate_issue > 0)
+             message += " (issue #" + std::to_string(kind->simulate_issue) + ")";
+           std::cerr << "concord simulate: " << message << '\n';
+           if (common.json)
+             std::cout << nlohmann::json{{"controller_kind", problem.controller_kind},
+                                         {"status", "not_implemented"},
+                                         {"message", message}}
+                              .dump()
+                       << '\n';
+           return 1;
+         }
+         if (!args->gains.empty() && !std::ifstream(args->gains))
+           throw std::runtime_error("cannot read the gains file '" + args->gains + "'");
+         std::error_code ec;
+         std::filesystem::create_directories(args->out, ec);
+         if (ec || !std::filesystem::is_directory(args->out))
+           throw std::runtime_error("cannot create the results folder '" + args->out + "'");
+         problems::ProgressReporter progress = problems::ProgressReporter::Automatic(common.json);
+         problems::SimulateRequest request;
+         request.problem = &problem;
+         request.gains_path = args->gains;
+         request.out_dir = args->out;
+         request.json = common.json;
+         request.progress = &progress;
+         const problems::SimulateOutcome outcome = (*simulator)(request);
+         progress.End();
+         if (common.json) {
+           std::cout << outcome.summary.dump() << '\n';
+         } else if (!outcome.text.empty()) {
+           std::cout << outcome.text << (outcome.text.back() == '\n' ? "" : "\n");
+         } else {
+           std::cout << outcome.summary.dump(2) << '\n';
+         }
+         return outcome.exit_code;
+       });
+     }});
+
+}  // namespace
+}  // namespace concord::tool
