@@ -70,10 +70,17 @@ Schema OutputSchema() {
   return s;
 }
 
-Schema OptionalCopy(const Schema& params) {
+// The parameters with `required` off (checked after merging model and agents);
+// `keep_defaults` false for the per-agent copy, so that only values an agent
+// gives override the shared ones.
+Schema OptionalCopy(const Schema& params, bool keep_defaults) {
   Schema out;
   for (Field f : params.fields()) {
     f.required = false;
+    if (!keep_defaults) {
+      f.default_value = nullptr;
+      f.default_doc = "the model section's value";
+    }
     out.Add(std::move(f));
   }
   return out;
@@ -467,12 +474,12 @@ Schema ProblemSchema(const std::string& model_kind, const std::string& controlle
   Schema model("agent model kind and the parameters shared by every agent");
   model.String("kind", "agent model kind").Required().Choices(ModelKindNames());
   const ModelKind* mk = FindModelKind(model_kind);
-  if (mk != nullptr) model.Merge(OptionalCopy(mk->parameters));
+  if (mk != nullptr) model.Merge(OptionalCopy(mk->parameters, true));
   root.Map("model", model, "agent model").Required();
 
   Schema agent("one agent: initial state and parameters that override model's");
   agent.Vector("x0", mk != nullptr ? mk->state_dim : Dim(), "initial state x_i(0)").Required();
-  if (mk != nullptr) agent.Merge(OptionalCopy(mk->parameters));
+  if (mk != nullptr) agent.Merge(OptionalCopy(mk->parameters, false));
   Field& agents = root.ListOfMaps("agents", agent, "the agents, one entry each (N = number of entries)").Required();
   agents.rows = Dim("N");
 

@@ -18,8 +18,12 @@ std::string Render(const YAML::Node& node) {
   if (!node.IsDefined()) return "nothing";
   if (node.IsNull()) return "null";
   YAML::Emitter e;
-  e << YAML::Flow << node;
+  e.SetSeqFormat(YAML::Flow);
+  e.SetMapFormat(YAML::Flow);
+  e << node;
   std::string s = e.c_str();
+  for (char& c : s)
+    if (c == '\n') c = ' ';
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
 }

@@ -1,0 +1,163 @@
+// SVG plots, the results folder and the progress reporter.
+
+#include "concord/problems/svg_plot.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "concord/problems/progress_reporter.h"
+#include "concord/problems/results_writer.h"
+
+namespace concord::problems {
+namespace {
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+std::vector<PlotSeries> ThreeSines() {
+  std::vector<PlotSeries> s(3);
+  for (int k = 0; k < 3; ++k) {
+    s[k].label = "x_" + std::to_string(k);
+    for (int i = 0; i <= 100; ++i) {
+      s[k].x.push_back(0.1 * i);
+      s[k].y.push_back(std::sin(0.1 * i + k));
+    }
+  }
+  return s;
+}
+
+// Minimal well-formedness: every opened element is closed in order.
+bool WellFormed(const std::string& xml) {
+  std::vector<std::string> stack;
+  std::regex tag(R"(<(/?)([a-zA-Z][a-zA-Z0-9]*)[^>]*?(/?)>)");
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), tag); it != std::sregex_iterator(); ++it) {
+    const std::string closing = (*it)[1], name = (*it)[2], self = (*it)[3];
+    if (!self.empty()) continue;
+    if (closing.empty()) {
+      stack.push_back(name);
+    } else {
+      if (stack.empty() || stack.back() != name) return false;
+      stack.pop_back();
+    }
+  }
+  return stack.empty();
+}
+
+TEST(SvgPlot, OnePolylinePerSeriesLegendTicksLabels) {
+  PlotOptions o;
+  o.title = "states";
+  o.y_label = "x";
+  const std::string svg = RenderSvgPlot(ThreeSines(), o);
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_TRUE(WellFormed(svg));
+  EXPECT_EQ(Count(svg, "<polyline"), 3);
+  EXPECT_EQ(Count(svg, ">x_0</text>") + Count(svg, ">x_1</text>") + Count(svg, ">x_2</text>"), 3);
+  EXPECT_NE(svg.find(">states</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">t (s)</text>"), std::string::npos);
+  // x from 0 to 10: ticks 0, 2, 4, 6, 8, 10 with their numbers.
+  for (const char* t : {">0</text>", ">2</text>", ">10</text>"}) EXPECT_NE(svg.find(t), std::string::npos) << t;
+  // Each polyline has the 101 points of its series.
+  std::regex pts(R"re(points="([^"]*)")re");
+  int lines = 0;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), pts); it != std::sregex_iterator(); ++it, ++lines)
+    EXPECT_EQ(Count((*it)[1], ","), 101);
+  EXPECT_EQ(lines, 3);
+}
+
+TEST(SvgPlot, NonFiniteValuesSplitLinesAndLogAxisDropsNonPositive) {
+  PlotSeries s;
+  s.label = "err";
+  for (int i = 0; i < 10; ++i) {
+    s.x.push_back(i);
+    s.y.push_back(i == 5 ? std::nan("") : std::pow(10.0, -i));
+  }
+  PlotOptions o;
+  o.log_y = true;
+  const std::string svg = RenderSvgPlot({s}, o);
+  EXPECT_TRUE(WellFormed(svg));
+  EXPECT_EQ(Count(svg, "<polyline"), 2);  // split at the NaN
+  EXPECT_NE(svg.find(">1e-8</text>"), std::string::npos);
+  EXPECT_NE(svg.find("(log scale)"), std::string::npos);
+  EXPECT_EQ(svg.find("nan"), std::string::npos);
+}
+
+TEST(SvgPlot, MarkersAndEscaping) {
+  PlotSeries ev;
+  ev.label = "events <agent 1> & more";
+  ev.markers = true;
+  ev.x = {1, 2, 3};
+  ev.y = {1, 1, 1};
+  const std::string svg = RenderSvgPlot({ev}, PlotOptions{});
+  EXPECT_TRUE(WellFormed(svg));
+  EXPECT_EQ(Count(svg, "<circle"), 3);
+  EXPECT_NE(svg.find("events &lt;agent 1&gt; &amp; more"), std::string::npos);
+}
+
+TEST(SvgPlot, NiceTicks) {
+  const std::vector<double> t = NiceTicks(0.0, 1.0, 5);
+  ASSERT_EQ(t.size(), 6u);
+  EXPECT_DOUBLE_EQ(t[1], 0.2);
+  const std::vector<double> u = NiceTicks(-3.3, 7.1, 6);
+  EXPECT_DOUBLE_EQ(u.front(), -2.0);
+  EXPECT_DOUBLE_EQ(u[1] - u[0], 2.0);
+}
+
+TEST(ResultsWriter, FolderWithCsvSummaryFigureAndIndex) {
+  const std::filesystem::path dir = std::filesystem::path(CONCORD_BINARY_DIR) / "results_writer_test_tmp";
+  std::filesystem::remove_all(dir);
+  ResultsWriter w(dir, "demo");
+  TimeSeriesTable table;
+  table.columns = {"t_s", "x_0", "x_1"};
+  for (int i = 0; i < 10; ++i) table.AddRow({0.1 * i, 1.0 * i, 0.1 + i});
+  EXPECT_THROW(table.AddRow({1.0}), std::invalid_argument);
+  w.WriteCsv("states", table, 3);
+  w.WriteFigure("states", ThreeSines(), PlotOptions{"states", "t (s)", "x"});
+  w.WriteSummary({{"final_disagreement", 1.5e-3}, {"events_per_agent", {3, 4}}, {"periodic", {{"events", 10}}}});
+  w.WriteIndex();
+  std::ifstream csv(dir / "states.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "t_s,x_0,x_1");
+  int rows = 0;
+  std::string last;
+  while (std::getline(csv, line)) ++rows, last = line;
+  EXPECT_EQ(rows, 4);  // rows 0, 3, 6 and the last (9)
+  EXPECT_EQ(last.substr(0, 3), "0.9");
+  std::ifstream js(dir / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  EXPECT_DOUBLE_EQ(j["final_disagreement"].get<double>(), 1.5e-3);
+  std::ifstream ih(dir / "index.html");
+  std::stringstream html;
+  html << ih.rdbuf();
+  EXPECT_NE(html.str().find("<img src=\"states.svg\""), std::string::npos);
+  EXPECT_NE(html.str().find("periodic.events"), std::string::npos);
+  EXPECT_NE(html.str().find("href=\"states.csv\""), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "states.svg"));
+}
+
+TEST(ProgressReporter, SilentWhenDisabledOrJson) {
+  ProgressReporter off(false);
+  off.Begin("x");
+  off.Update(0.5);
+  off.End();
+  EXPECT_EQ(off.draws(), 0);
+  // Tests run with stderr redirected or not; --json always silences.
+  ProgressReporter json = ProgressReporter::Automatic(true);
+  EXPECT_FALSE(json.enabled());
+  ProgressReporter on(true);
+  on.Begin("task");
+  on.Update(0.5, "half");
+  on.End();
+  EXPECT_EQ(on.draws(), 3);
+}
+
+}  // namespace
+}  // namespace concord::problems
