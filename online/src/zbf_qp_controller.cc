@@ -86,6 +86,21 @@ bool ZbfQpController::Check(std::span<const Eigen::Vector2d> p, std::span<const 
   return true;
 }
 
+double ZbfQpController::PushCapacity(int i, const Eigen::Vector2d& dir,
+                                     std::span<const Eigen::Vector2d> v) const noexcept {
+  const ZbfQpOptions& o = options_;
+  double c = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    double reach = o.alpha[i];  // |u_k| ≤ α_i
+    if (o.enforce_velocity_limits) {
+      const double room = dir[k] >= 0.0 ? o.beta[i] - v[i][k] : o.beta[i] + v[i][k];
+      reach = std::min(reach, o.velocity_barrier_gain_per_s * room);
+    }
+    c += std::abs(dir[k]) * std::max(0.0, reach);
+  }
+  return c;
+}
+
 int ZbfQpController::AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) noexcept {
   const ZbfQpOptions& o = options_;
   int rows = 0, neighbours = 0;
@@ -94,8 +109,14 @@ int ZbfQpController::AgentRows(int i, std::span<const Eigen::Vector2d> p, std::s
     if (d > std::max(radius_[i], radius_[j])) return;
     const double asum = ai + o.alpha[j];
     const ZbfPair z = ComputeZbfPair(p[i], v[i], p[j], v[j], asum, o.safety_distance_m, o.gamma, o.min_gap_m);
-    rows_a_[rows] = -z.dp;            // Ā_ij = −Δp_ijᵀ (6.24)
-    rows_b_[rows] = ai / asum * z.b;  // b̄_ij (6.22)
+    double share = ai / asum;  // (6.22)
+    if (o.share_rule == ZbfShareRule::kCapacity && z.distance > 0.0) {
+      const Eigen::Vector2d away = z.dp / z.distance;  // pushes i away from j
+      const double ci = PushCapacity(i, away, v), cj = PushCapacity(j, -away, v);
+      if (ci + cj > 0.0) share = ci / (ci + cj);
+    }
+    rows_a_[rows] = -z.dp;        // Ā_ij = −Δp_ijᵀ (6.24)
+    rows_b_[rows] = share * z.b;  // b̄_ij (6.22), split by the share rule
     ++rows;
     ++neighbours;
     stats_.min_barrier = std::min(stats_.min_barrier, z.h);

@@ -53,6 +53,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -150,6 +151,8 @@ Ch6Config Configure(const Problem& p, const std::string& gains_path) {
       c.contains("sensing_radius") && c["sensing_radius"].is_number() ? c["sensing_radius"].get<double>() : 0.0;
   z.allow_short_radius = c.value("allow_short_radius", false);
   z.enforce_velocity_limits = true;
+  z.share_rule = c.value("share_rule", std::string("capacity")) == "alpha_ratio" ? online::ZbfShareRule::kAlphaRatio
+                                                                                 : online::ZbfShareRule::kCapacity;
   z.velocity_barrier_gain_per_s = 1.0 / cfg.T;
   if (c.contains("obstacles")) {
     for (const auto& o : c["obstacles"]) {
@@ -329,6 +332,8 @@ Ch6Run Run(const Problem& p, const std::string& gains_path) {
   int qp_infeasible_steps = 0, fallback_steps = 0, deadlock_activations = 0, centralized_failures = 0;
   std::vector<double> qp_us;
   qp_us.reserve(cfg.steps);
+  std::map<std::string, int> centralized_failure_status;
+  int centralized_cold_retries = 0;
   online::SparseQpSolver sparse;
   online::SparseQpResult prev_sparse;
   bool finite = true;
@@ -395,8 +400,16 @@ Ch6Run Run(const Problem& p, const std::string& gains_path) {
       online::SparseQpWarmStart w;
       const bool warm = prev_sparse.x.size() == 2 * n && prev_sparse.y.size() == qp.A.rows();
       if (warm) w = {prev_sparse.x, prev_sparse.y};
-      const online::SparseQpResult r = sparse.Solve(qp, warm ? &w : nullptr);
-      qp_us.push_back(r.solve_time_s * 1e6);
+      online::SparseQpResult r = sparse.Solve(qp, warm ? &w : nullptr);
+      double solve_s = r.solve_time_s;
+      if (warm && r.status != Status::kSolved) {
+        // A warm start near the boundary can stall the interior-point method:
+        // retry cold before falling back (counted in centralized_cold_retries).
+        r = sparse.Solve(qp, nullptr);
+        solve_s += r.solve_time_s;
+        ++centralized_cold_retries;
+      }
+      qp_us.push_back(solve_s * 1e6);
       if (r.status == Status::kSolved) {
         for (int i = 0; i < n; ++i) u[i] = r.x.segment<2>(2 * i);
         prev_sparse = r;
@@ -404,6 +417,7 @@ Ch6Run Run(const Problem& p, const std::string& gains_path) {
         if (r.status == Status::kPrimalInfeasible) ++qp_infeasible_steps;
         ++fallback_steps;  // the per-agent inputs of zbf.Step() stay applied
         ++centralized_failures;
+        ++centralized_failure_status[std::string(StatusName(r.status))];
         prev_sparse = online::SparseQpResult{};
       }
     }
@@ -454,6 +468,8 @@ Ch6Run Run(const Problem& p, const std::string& gains_path) {
   s["qp_infeasible_steps"] = qp_infeasible_steps;
   s["fallback_steps"] = fallback_steps;
   s["centralized_failures"] = centralized_failures;
+  s["centralized_failure_statuses"] = centralized_failure_status;
+  s["centralized_cold_retries"] = centralized_cold_retries;
   s["final_tracking_error"] = final_err;
   s["arrived"] = arrived;
   s["goal_tolerance_m"] = cfg.goal_tolerance;
@@ -467,6 +483,7 @@ Ch6Run Run(const Problem& p, const std::string& gains_path) {
   s["deadlock_rule_activations"] = deadlock_activations;
   s["deadlock_rule"] =
       "stalled (‖v‖ < 0.05β, not at goal, barrier active): nominal += 0.3α·J·ê_goal, J = rotation by −90°";
+  s["share_rule"] = cfg.zbf.share_rule == online::ZbfShareRule::kAlphaRatio ? "alpha_ratio (6.22)" : "capacity";
   s["velocity_barrier"] = "u_c ≤ (β − v_c)/T, −u_c ≤ (β + v_c)/T (first-order barrier, exact under zero-order hold)";
   s["samples_per_control_period"] = kSubsteps;
   s["neighbour_radius_m"] = max_radius;

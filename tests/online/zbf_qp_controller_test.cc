@@ -220,6 +220,46 @@ TEST(ZbfQpController, ObstacleTakesNoShare) {
   EXPECT_LT(u[0].x(), 1.0);
 }
 
+// The share rules on two agents 0.5 m apart along x, approaching (b_ij < 0).
+// Expected shares from the definitions (header comment), not from the code:
+// kAlphaRatio gives α_i/(α_i+α_j); kCapacity gives the same when no velocity
+// barrier binds, and everything to the other agent when one is at its speed
+// limit in the direction that would push the pair apart.
+TEST(ZbfQpController, ShareRules) {
+  auto row_b = [](ZbfShareRule rule, const std::vector<Eigen::Vector2d>& v, int agent, double beta0 = 0.5) {
+    ZbfQpOptions o;
+    o.alpha = {1.0, 3.0};
+    o.beta = {beta0, 0.5};
+    o.share_rule = rule;
+    o.velocity_barrier_gain_per_s = 100.0;
+    ZbfQpController ctrl;
+    EXPECT_EQ(ctrl.Setup(2, o), Status::kSolved) << ctrl.message();
+    const std::vector<Eigen::Vector2d> p = {{0, 0}, {0.5, 0}}, un = {{0, 0}, {0, 0}};
+    std::vector<Eigen::Vector2d> u(2);
+    (void)ctrl.Step(p, v, un, u);
+    std::span<const Eigen::Vector2d> a;
+    std::span<const double> b;
+    const int rows = ctrl.AgentConstraints(agent, p, v, a, b);
+    EXPECT_GE(rows, 1);
+    const int other = 1 - agent;
+    const ZbfPair z = ComputeZbfPair(p[agent], v[agent], p[other], v[other], 4.0, 0.1, 0.1, 1e-9);
+    EXPECT_LT(z.b, 0.0);
+    return b[0] / z.b;  // the share of b_ij this agent got
+  };
+  // Both moving slowly towards each other: no velocity barrier binds.
+  const std::vector<Eigen::Vector2d> slow = {{0.2, 0}, {-0.2, 0}};
+  EXPECT_NEAR(row_b(ZbfShareRule::kAlphaRatio, slow, 0), 0.25, 1e-15);
+  EXPECT_NEAR(row_b(ZbfShareRule::kCapacity, slow, 0), 0.25, 1e-12);
+  EXPECT_NEAR(row_b(ZbfShareRule::kCapacity, slow, 1), 0.75, 1e-12);
+  // Agent 1 (v_x = −0.5) chases agent 0, which already runs away from it at
+  // its limit β_0 = 0.3 m/s (v_x = −0.3): agent 0 cannot push the pair apart
+  // (capacity 0) and agent 1 takes the whole constraint.
+  const std::vector<Eigen::Vector2d> chase = {{-0.3, 0}, {-0.5, 0}};
+  EXPECT_NEAR(row_b(ZbfShareRule::kAlphaRatio, chase, 0, 0.3), 0.25, 1e-15);
+  EXPECT_NEAR(row_b(ZbfShareRule::kCapacity, chase, 0, 0.3), 0.0, 1e-15);
+  EXPECT_NEAR(row_b(ZbfShareRule::kCapacity, chase, 1, 0.3), 1.0, 1e-15);
+}
+
 TEST(ZbfQpController, CentralizedObjectiveNoLargerThanStackedPerAgent) {
   int compared = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {

@@ -31,6 +31,12 @@ const bool kRegistered = [] {
       .Default("distributed");
   c.Number("sensing_radius", "neighbour radius D_N, m").Positive().DefaultDoc("the corrected (6.23), see NOTES.md");
   c.Bool("allow_short_radius", "accept a sensing_radius below the corrected (6.23)").Default(false);
+  c.String(
+       "share_rule",
+       "split of b_ij between the pair: capacity = c_i/(c_i+c_j), each agent's room to push the pair apart under "
+       "its box and velocity barrier (equals (6.22) when no velocity barrier binds); alpha_ratio = (6.22) as printed")
+      .Choices({"capacity", "alpha_ratio"})
+      .Default("capacity");
   c.Bool("allow_unsafe_start", "accept a start inside the unsafe set").Default(false);
   c.Number("goal_tolerance", "a robot has arrived when ‖p_i − (p_r + δ_i)‖₂ ≤ this, m").Positive().Default(0.05);
   Schema& d = k.design;

@@ -21,6 +21,21 @@
 // −u_{i,c} ≤ k_v(β_i + v_{i,c}). With k_v·T ≤ 1 they keep |v_{i,c}| ≤ β_i
 // exactly under a zero-order hold of period T (v⁺ = v + T u ≤ β).
 //
+// Split of b_ij between the two agents (ZbfShareRule). The thesis' (6.22)
+// gives agent i the share α_i/(α_i+α_j). With the velocity barriers that
+// share can be impossible to meet: an agent already at its speed limit in
+// the direction away from j cannot accelerate that way, so the pair's
+// constraint is then infeasible for it while j could brake alone. The
+// default rule kCapacity weights each agent by its capacity to push the
+// pair apart this step, c_i = max ûᵀu_i over the box and the velocity
+// barriers (û = Δp_ij/‖Δp_ij‖; closed form per coordinate:
+// c_i = Σ_c |û_c| min(α_i, k_v(β_i ∓ v_{i,c})), sign by û_c), and gives i the
+// share c_i/(c_i + c_j). Both agents compute both capacities from the states
+// they exchange, the shares still sum to one (so (6.19) holds when both meet
+// theirs), and when no velocity barrier binds c_i/(c_i+c_j) = α_i/(α_i+α_j):
+// the rule is (6.22) whenever (6.22) is feasible for the pair. If c_i + c_j = 0
+// (both at their limits) it falls back to (6.22).
+//
 // Setup() checks everything and allocates; Step() never allocates or throws.
 // When an agent's QP is infeasible (squeezed between approaching
 // neighbours) it gets the minimal-slack fallback of dense_qp2d.h with the
@@ -45,6 +60,11 @@ struct CircularObstacle {
   double radius_m = 0.0;                             // ≥ 0; enters the distance: D = D_s + radius
 };
 
+enum class ZbfShareRule {
+  kCapacity,    // c_i/(c_i + c_j), see above (default)
+  kAlphaRatio,  // α_i/(α_i + α_j), (6.22) as printed
+};
+
 struct ZbfQpOptions {
   double safety_distance_m = 0.1;  // D_s > 0 of (6.15)
   double gamma = 0.1;              // γ > 0 of κ(h) = γh³ (6.18)
@@ -61,6 +81,7 @@ struct ZbfQpOptions {
   double velocity_barrier_gain_per_s = 10.0;
   // ‖Δp‖ − D is floored at this (m, > 0) inside the square root of (6.15).
   double min_gap_m = 1e-9;
+  ZbfShareRule share_rule = ZbfShareRule::kCapacity;
   DenseQp2dOptions qp;
   std::vector<CircularObstacle> obstacles;
 };
@@ -121,6 +142,9 @@ class ZbfQpController {
  private:
   bool Check(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
              std::span<const Eigen::Vector2d> u_nominal, std::size_t nu) const noexcept;
+  // Capacity c_i of agent i to accelerate along the unit vector `dir` this
+  // step under its box and velocity barriers (≥ 0).
+  double PushCapacity(int i, const Eigen::Vector2d& dir, std::span<const Eigen::Vector2d> v) const noexcept;
   // Fills the rows of agent i's QP; returns their number.
   int AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) noexcept;
 
