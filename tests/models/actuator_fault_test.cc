@@ -8,22 +8,7 @@
 #include <new>
 #include <stdexcept>
 
-// Counts heap allocations in this test executable.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-// GCC 12 flags free() in a replaced operator delete as mismatched once it
-// inlines both replacements (a false positive): keep them out of line.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-__attribute__((noinline)) void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "support/allocation_counter.h"
 
 namespace concord::models {
 namespace {
@@ -93,10 +78,10 @@ TEST(ActuatorFault, Section44FaultsBreakTable41AsNotesSay) {
 
 TEST(ActuatorFaultSchedule, ApplyAllocatesNothing) {
   const ActuatorFaultSchedule schedule = ActuatorFaultSchedule::ThesisSection44();
-  const long before = g_allocations.load();
+  const long before = concord::testing::AllocationCount();
   double sum = 0.0;
   for (int k = 0; k < 10000; ++k) sum += schedule.Apply(k % 4, 0.001 * k, 1.0);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(concord::testing::AllocationCount() - before, 0);
   EXPECT_TRUE(std::isfinite(sum));
 }
 

@@ -13,24 +13,8 @@
 #include <vector>
 
 #include "concord/models/chemical_reactor.h"
+#include "support/allocation_counter.h"
 #include "support/checkers.h"
-
-// Counts heap allocations in this test executable (to prove Step() makes none).
-namespace {
-std::atomic<long> g_allocations{0};
-}
-// GCC 12 flags free() in a replaced operator delete as mismatched once it
-// inlines both replacements (a false positive): keep them out of line.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-__attribute__((noinline)) void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace concord::models {
 namespace {
@@ -105,13 +89,13 @@ TEST(LinearDelayAgent, StepAllocatesNothing) {
   agent.Reset(Eigen::Vector2d(0.3, -0.2));
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, 0.1);
   const Eigen::VectorXd w = Eigen::VectorXd::Constant(1, 0.2);
-  const long before = g_allocations.load();
+  const long before = concord::testing::AllocationCount();
   Status s = Status::kSolved;
   for (int k = 0; k < 1000; ++k) {
     const Status sk = agent.Step(u, w, k % 2);
     if (sk != Status::kSolved) s = sk;
   }
-  const long after = g_allocations.load();
+  const long after = concord::testing::AllocationCount();
   EXPECT_EQ(s, Status::kSolved);
   EXPECT_EQ(after - before, 0);
 }

@@ -13,22 +13,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
-// Counts heap allocations in this test executable.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-// GCC 12 flags free() in a replaced operator delete as mismatched once it
-// inlines both replacements (a false positive): keep them out of line.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-__attribute__((noinline)) void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "support/allocation_counter.h"
 
 namespace concord::models {
 namespace {
@@ -110,12 +95,12 @@ TEST(Rk4Integrator, StepAllocatesNothingAfterTheFirstCall) {
   Rk4Integrator rk4(3);
   Eigen::VectorXd x = Eigen::Vector3d(1.0, 0.0, 0.0);
   ASSERT_EQ(rk4.Step(f, 0.0, x, 0.01), Status::kSolved);
-  const long before = g_allocations.load();
+  const long before = concord::testing::AllocationCount();
   Status s = Status::kSolved;
   for (int k = 1; k < 1000; ++k) {
     if (rk4.Step(f, 0.01 * k, x, 0.01) != Status::kSolved) s = Status::kNumericalFailure;
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(concord::testing::AllocationCount() - before, 0);
   EXPECT_EQ(s, Status::kSolved);
   EXPECT_LE((x - (A * 10.0).exp() * Eigen::Vector3d(1.0, 0.0, 0.0)).norm(), 1e-9);
 }
