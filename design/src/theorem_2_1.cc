@@ -1,0 +1,265 @@
+#include "concord/design/theorem_2_1.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "concord/design/sdpa_format.h"
+
+namespace concord::design {
+namespace {
+
+std::string Size(const Eigen::MatrixXd& X) { return std::to_string(X.rows()) + "×" + std::to_string(X.cols()); }
+
+void ExpectSize(const char* name, const Eigen::MatrixXd& X, Eigen::Index r, Eigen::Index c) {
+  if (X.rows() != r || X.cols() != c)
+    throw std::invalid_argument(std::string("Theorem21Data: expects ") + name + " of size " + std::to_string(r) + "×" +
+                                std::to_string(c) + ", got " + Size(X));
+  if (!X.allFinite()) throw std::invalid_argument(std::string("Theorem21Data: ") + name + " has a non-finite entry");
+}
+
+double MinEig(const Eigen::MatrixXd& S) {
+  if (!S.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (S + S.transpose()), Eigen::EigenvaluesOnly);
+  return es.eigenvalues()(0);
+}
+
+using Opt = std::optional<AffineMatrix>;
+
+}  // namespace
+
+Eigen::MatrixXd Theorem21Data::Dtilde() const {
+  return (Eigen::MatrixXd::Identity(A.rows(), A.rows()) - B * M) * D;  // (2.13)
+}
+
+void Theorem21Data::Validate() const {
+  const Eigen::Index nn = A.rows();
+  if (nn < 1) throw std::invalid_argument("Theorem21Data: A is empty");
+  ExpectSize("A", A, nn, nn);
+  ExpectSize("A_d", Ad, nn, nn);
+  if (B.rows() != nn || B.cols() < 1)
+    throw std::invalid_argument("Theorem21Data: expects B of size " + std::to_string(nn) + "×m, got " + Size(B));
+  ExpectSize("B", B, nn, B.cols());
+  if (D.rows() != nn || D.cols() < 1)
+    throw std::invalid_argument("Theorem21Data: expects D of size " + std::to_string(nn) + "×p, got " + Size(D));
+  ExpectSize("D", D, nn, D.cols());
+  ExpectSize("M", M, B.cols(), nn);
+  const double mb = (M * B - Eigen::MatrixXd::Identity(B.cols(), B.cols())).cwiseAbs().maxCoeff();
+  if (!(mb <= 1e-9))
+    throw std::invalid_argument("Theorem21Data: M B must be the identity (max |M B − I| = " + std::to_string(mb) + ")");
+  if (lambdas.empty()) throw std::invalid_argument("Theorem21Data: lambdas is empty (need the non-zero eigenvalues)");
+  for (size_t i = 0; i < lambdas.size(); ++i)
+    if (!(lambdas[i] > 0.0) || !std::isfinite(lambdas[i]))
+      throw std::invalid_argument("Theorem21Data: lambdas[" + std::to_string(i) + "] must be finite and > 0, got " +
+                                  std::to_string(lambdas[i]));
+  if (!(epsilon >= 0.0 && epsilon < 1.0))
+    throw std::invalid_argument("Theorem21Data: epsilon must be in [0, 1), got " + std::to_string(epsilon));
+  if (!(tau_max > 0.0) || !std::isfinite(tau_max))
+    throw std::invalid_argument("Theorem21Data: tau_max must be finite and > 0, got " + std::to_string(tau_max));
+}
+
+Eigen::MatrixXd PseudoInverseM(const Eigen::Ref<const Eigen::MatrixXd>& B) {
+  const Eigen::MatrixXd BtB = B.transpose() * B;
+  Eigen::LLT<Eigen::MatrixXd> llt(BtB);
+  if (B.cols() < 1 || llt.info() != Eigen::Success)
+    throw std::invalid_argument("PseudoInverseM: B (" + Size(B) + ") is not of full column rank");
+  return llt.solve(B.transpose());  // (BᵀB)⁻¹Bᵀ
+}
+
+void Theorem21Options::Validate() const {
+  if (!(strict_margin >= 0.0) || !std::isfinite(strict_margin))
+    throw std::invalid_argument("Theorem21Options.strict_margin must be finite and ≥ 0, got " +
+                                std::to_string(strict_margin));
+  sdp.Validate();
+}
+
+Eigen::MatrixXd AssembleLmi219(const Theorem21Data& data, const Lmi219Variables& v, double lambda) {
+  const int n = data.n(), p = data.p();
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd& Pt = v.Pt;
+  const Eigen::MatrixXd FtBt = v.F.transpose() * data.B.transpose();  // FᵀBᵀ
+  const Eigen::MatrixXd c7 = Pt * data.A.transpose() - lambda * FtBt;
+  const Eigen::MatrixXd Dt = data.Dtilde();
+  const int sizes[8] = {n, n, n, n, p, n, n, n};
+  int off[9] = {0};
+  for (int b = 0; b < 8; ++b) off[b + 1] = off[b] + sizes[b];
+  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(off[8], off[8]);
+  auto put = [&](int i, int j, const Eigen::MatrixXd& blk) {
+    T.block(off[i], off[j], sizes[i], sizes[j]) = blk;
+    if (i != j) T.block(off[j], off[i], sizes[j], sizes[i]) = blk.transpose();
+  };
+  const bool drop_e = v.Psit.size() == 0;  // ε = 0 form without the e row (see the header)
+  const Eigen::MatrixXd Psit = drop_e ? Eigen::MatrixXd::Zero(n, n) : v.Psit;
+  put(0, 0, -Pt + v.Qt + v.Rt - v.Zt + data.epsilon * Psit);  // Ỹ11
+  put(0, 1, v.Zt);
+  put(0, 5, Pt);
+  put(0, 6, c7);
+  put(0, 7, c7 - Pt);
+  put(1, 1, -v.Qt - 2.0 * v.Zt);  // Ỹ22
+  put(1, 2, v.Zt);
+  put(1, 6, Pt * data.Ad.transpose());
+  put(1, 7, Pt * data.Ad.transpose());
+  put(2, 2, -v.Zt - v.Rt);  // Ỹ33
+  put(3, 3, -Psit);         // Ỹ44
+  put(3, 6, lambda * FtBt);
+  put(3, 7, lambda * FtBt);
+  put(4, 4, -v.gamma2 * Eigen::MatrixXd::Identity(p, p));
+  put(4, 6, Dt.transpose());
+  put(4, 7, Dt.transpose());
+  put(5, 5, -I);
+  put(6, 6, -Pt);
+  put(7, 7, (v.Zt - 2.0 * Pt) / (data.tau_max * data.tau_max));
+  if (!drop_e) return T;
+  std::vector<int> keep;
+  for (int r = 0; r < off[8]; ++r)
+    if (r < off[3] || r >= off[4]) keep.push_back(r);
+  Eigen::MatrixXd S(keep.size(), keep.size());
+  for (size_t i = 0; i < keep.size(); ++i)
+    for (size_t j = 0; j < keep.size(); ++j) S(i, j) = T(keep[i], keep[j]);
+  return S;
+}
+
+LmiCertificate CheckLmi219(const Theorem21Data& data, const Lmi219Variables& v) {
+  LmiCertificate c;
+  for (double lambda : data.lambdas) {
+    std::ostringstream name;
+    name << "-Phi(lambda=" << lambda << ")";
+    c.names.push_back(name.str());
+    c.min_eigenvalues.push_back(MinEig(-AssembleLmi219(data, v, lambda)));
+  }
+  const char* names[5] = {"Pt", "Qt", "Rt", "Zt", "Psit"};
+  const Eigen::MatrixXd* mats[5] = {&v.Pt, &v.Qt, &v.Rt, &v.Zt, &v.Psit};
+  for (int k = 0; k < (v.Psit.size() == 0 ? 4 : 5); ++k) {
+    c.names.push_back(names[k]);
+    c.min_eigenvalues.push_back(MinEig(*mats[k]));
+  }
+  c.passed = std::isfinite(v.gamma2);
+  c.worst = std::numeric_limits<double>::infinity();
+  for (double e : c.min_eigenvalues) {
+    if (!(e > 0.0)) c.passed = false;
+    c.worst = std::isnan(e) ? e : std::min(c.worst, e);
+  }
+  return c;
+}
+
+namespace {
+bool DropsEventRow(const Theorem21Data& data, const Theorem21Options& options) {
+  return data.epsilon == 0.0 && options.drop_event_row_at_zero_epsilon;
+}
+}  // namespace
+
+LmiProblem BuildLmi219(const Theorem21Data& data, const Theorem21Options& options) {
+  data.Validate();
+  options.Validate();
+  const int n = data.n(), m = data.m(), p = data.p();
+  const bool drop_e = DropsEventRow(data, options);
+  LmiProblem lmi(LmiOptions{options.strict_margin});
+  const AffineMatrix Pt = lmi.AddSymmetric("Pt", n);
+  const AffineMatrix Qt = lmi.AddSymmetric("Qt", n);
+  const AffineMatrix Rt = lmi.AddSymmetric("Rt", n);
+  const AffineMatrix Zt = lmi.AddSymmetric("Zt", n);
+  const AffineMatrix Psit = drop_e ? AffineMatrix::Zero(n, n) : lmi.AddSymmetric("Psit", n);
+  const AffineMatrix F = lmi.AddFull("F", m, n);
+  const AffineMatrix g = lmi.AddScalar("gamma2");
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd Dt = data.Dtilde();
+  const double tau2 = data.tau_max * data.tau_max;
+  for (double lambda : data.lambdas) {
+    const AffineMatrix FtBt = lambda * (F.transpose() * data.B.transpose());
+    const AffineMatrix c7 = Pt * data.A.transpose() - FtBt;
+    const AffineMatrix PAd = Pt * data.Ad.transpose();
+    const AffineMatrix Y11 = -Pt + Qt + Rt - Zt + data.epsilon * Psit;
+    const AffineMatrix Y22 = -Qt - 2.0 * Zt;
+    const AffineMatrix Y33 = -Zt - Rt;
+    const AffineMatrix gI = AffineMatrix::ScalarTimes(g, Eigen::MatrixXd::Identity(p, p));
+    const AffineMatrix last = (1.0 / tau2) * (Zt - 2.0 * Pt);
+    const AffineMatrix DtT(Eigen::MatrixXd(Dt.transpose()));
+    // Block rows x, x_d, x_τ, e, w, z, x⁺, η of (2.19); std::nullopt = ⋆ or zero.
+    std::vector<std::vector<Opt>> rows = {
+        {Y11, Zt, Opt(), Opt(), Opt(), Pt, c7, c7 - Pt},
+        {Opt(), Y22, Zt, Opt(), Opt(), Opt(), PAd, PAd},
+        {Opt(), Opt(), Y33, Opt(), Opt(), Opt(), Opt(), Opt()},
+        {Opt(), Opt(), Opt(), -Psit, Opt(), Opt(), FtBt, FtBt},
+        {Opt(), Opt(), Opt(), Opt(), -gI, Opt(), DtT, DtT},
+        {Opt(), Opt(), Opt(), Opt(), Opt(), AffineMatrix(Eigen::MatrixXd(-I)), Opt(), Opt()},
+        {Opt(), Opt(), Opt(), Opt(), Opt(), Opt(), -Pt, Opt()},
+        {Opt(), Opt(), Opt(), Opt(), Opt(), Opt(), Opt(), last},
+    };
+    if (drop_e) {  // ε = 0: remove block row and column 4 (e)
+      rows.erase(rows.begin() + 3);
+      for (auto& row : rows) row.erase(row.begin() + 3);
+    }
+    std::ostringstream name;
+    name << "Phi(lambda=" << lambda << ") < 0 (2.19)";
+    lmi.AddConstraint(SymmetricBlocks(rows), LmiRelation::kNegativeDefinite, name.str());
+  }
+  lmi.AddConstraint(Pt, LmiRelation::kPositiveDefinite, "Pt > 0");
+  lmi.AddConstraint(Qt, LmiRelation::kPositiveDefinite, "Qt > 0");
+  lmi.AddConstraint(Rt, LmiRelation::kPositiveDefinite, "Rt > 0");
+  lmi.AddConstraint(Zt, LmiRelation::kPositiveDefinite, "Zt > 0");
+  if (!drop_e) lmi.AddConstraint(Psit, LmiRelation::kPositiveDefinite, "Psit > 0");
+  lmi.Minimize(g);
+  return lmi;
+}
+
+void ExportLmi219Sdpa(const Theorem21Data& data, const std::string& path, const Theorem21Options& options) {
+  WriteSdpaFile(BuildLmi219(data, options).Lower(), path,
+                "concord: LMI (2.19) of Theorem 2.1, minimise gamma^2; eps=" + std::to_string(data.epsilon) +
+                    " tau_M=" + std::to_string(data.tau_max) +
+                    "; variables Pt Qt Rt Zt Psit (upper triangles), F "
+                    "(column-major), gamma2");
+}
+
+Lmi219Result SolveLmi219(const Theorem21Data& data, const Theorem21Options& options) {
+  const LmiProblem lmi = BuildLmi219(data, options);
+  const LmiSolution s = lmi.Solve(options.sdp);
+  Lmi219Result r;
+  r.sdp = s.sdp;
+  r.status = s.sdp.status;
+  if (!s.values.empty()) {
+    r.variables.Pt = s.Value("Pt");
+    r.variables.Qt = s.Value("Qt");
+    r.variables.Rt = s.Value("Rt");
+    r.variables.Zt = s.Value("Zt");
+    if (!DropsEventRow(data, options)) r.variables.Psit = s.Value("Psit");
+    r.variables.F = s.Value("F");
+    r.variables.gamma2 = s.Value("gamma2")(0, 0);
+    r.gamma2 = r.variables.gamma2;
+    r.certificate = CheckLmi219(data, r.variables);
+  }
+  if (r.status == Status::kSolved && !r.certificate.passed) {
+    r.status = Status::kSolvedInaccurate;
+    r.message = "the SDP reported optimal but the independent check of (2.19) failed (worst λ_min " +
+                std::to_string(r.certificate.worst) + "); no gain returned";
+  }
+  if (r.certified()) {
+    const Eigen::MatrixXd P = r.variables.Pt.inverse();  // P = P̃⁻¹
+    r.P = 0.5 * (P + P.transpose());
+    r.K = r.variables.F * r.P;  // Fᵀ = P̃Kᵀ ⇒ K = F P̃⁻¹
+    if (r.variables.Psit.size() == 0) {
+      r.Psi = Eigen::MatrixXd::Identity(data.n(), data.n());  // ε = 0: any Ψ ≻ 0 (see the header)
+    } else {
+      const Eigen::MatrixXd Psi = r.P * r.variables.Psit * r.P;
+      r.Psi = 0.5 * (Psi + Psi.transpose());
+    }
+    r.gamma = std::sqrt(r.gamma2);
+  } else if (r.message.empty()) {
+    r.message = std::string("no certificate: ") + std::string(StatusWordDesign(r.status));
+  }
+  return r;
+}
+
+std::string Lmi219Result::Summary() const {
+  std::ostringstream os;
+  os << "LMI (2.19): " << StatusWordDesign(status);
+  if (certified()) os << ", gamma = " << gamma << ", certificate worst λ_min = " << certificate.worst;
+  os << "; SDP " << sdp.Summary();
+  if (!message.empty()) os << " — " << message;
+  return os.str();
+}
+
+}  // namespace concord::design
