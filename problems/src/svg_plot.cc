@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "concord/problems/results_writer.h"
+
 namespace concord::problems {
 
 namespace {
@@ -15,28 +17,8 @@ namespace {
 const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                 "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
+// SVG text uses the same escaping as the HTML index.
+std::string Escape(const std::string& s) { return HtmlEscape(s); }
 
 std::string Num(double v) {
   std::ostringstream s;
