@@ -17,7 +17,8 @@
 // Metrics (summary.json): final_output_disagreement = max_ij |y_i − y_j| at
 // the horizon, events_per_agent, total_events, periodic_updates (N·(⌊T/Ts⌋+1)
 // at `periodic_period_s`), update_ratio, min_inter_event_time_s,
-// all_signals_finite, plus the thesis' hysteresis assumption c_i > H_i per agent.
+// all_signals_finite, finite (all signals finite and the horizon reached),
+// plus the thesis' hysteresis assumption c_i > H_i per agent.
 
 #include <Eigen/Core>
 #include <cmath>
@@ -193,6 +194,9 @@ nlohmann::json Summary(const Problem& p, const Ch3Run& run) {
   j["max_event_bracket_s"] = r.max_event_bracket_s;
   j["unconverged_event_locations"] = r.unconverged_event_locations;
   j["all_signals_finite"] = r.all_finite;
+  // The same key as the other chapters' runners: the horizon was reached and
+  // every signal stayed finite.
+  j["finite"] = r.all_finite && r.status == Status::kSolved;
   nlohmann::json cgh = nlohmann::json::array();
   bool all_cgh = true;
   for (bool b : run.setup.c_greater_than_H) {
