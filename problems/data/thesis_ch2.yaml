@@ -49,10 +49,17 @@ graph:                # Fig. 2.1: the ring 1-2-3-4-5-6-1 (agents numbered from 0
 controller:
   kind: ismc_event_triggered
   scales: [0.5, 0.8, 0.4, 0.3, 0.6, 0.9]   # alpha_i of Section 2.4
-  epsilon: 0.8                              # event threshold of Section 2.4
-  Omega: [[0.2]]            # CHOICE: not given in the thesis
-  phi: 0.05                 # CHOICE: boundary layer of sat(.), not given
-  disturbance_bound: 1.0    # CHOICE: |w_i(k)| = |sin k| <= 1
+  # epsilon of the trigger (2.10) in simulation: absent = the certified design's
+  # epsilon (design.epsilon when (2.19)/the analysis condition is certified there,
+  # else epsilon_max). The thesis' 0.8: --set controller.epsilon=0.8 (uncertified).
+  # CHOICE (Omega, phi, disturbance_bound are not in the thesis): inside the
+  # boundary layer the surface obeys s(k+1) = (1 - Omega - rho/phi) s(k) + M D w(k)
+  # (online/ismc_scaled_consensus_controller.h); rho = disturbance_bound * |M D|
+  # = 1 * 0.75. Omega = 0.2 and phi = 1.0 give |1 - 0.2 - 0.75| = 0.05 < 1 (the
+  # layer contracts); phi = 0.05 (the earlier value) needs phi > 0.417 and chatters.
+  Omega: [[0.2]]            # CHOICE: reaching-law gain of (2.28)
+  phi: 1.0                  # CHOICE: boundary layer of sat(.) in (2.28)
+  disturbance_bound: 1.0    # CHOICE: omega_bar, |w_i(k)| = |sin k| <= 1 (Assumption 2.2)
   thesis_K: [[-0.3525, 0.1705]]   # printed in Section 2.4 (not reproduced, NOTES.md)
   thesis_gamma: 0.17
 
@@ -60,4 +67,5 @@ design:
   epsilon: 0.8        # threshold of Section 2.4
   tau_max: 1.0        # tau_M = 1 of Section 2.4
   M: pseudo_inverse   # CHOICE: M = (B^T B)^-1 B^T (NOTES.md)
-  eigenvalues: extreme
+  eigenvalues: extreme   # lambda_1 = 1 and lambda_5 = 4 of the ring
+  search_evaluations: 60  # CHOICE: NLopt evaluations per gain search (each 1-2 SDP solves)

@@ -43,6 +43,9 @@ const bool kRegistered = [] {
   d.String("eigenvalues", "Laplacian eigenvalues (2.19) must hold for: extreme = smallest and largest non-zero")
       .Choices({"extreme", "all_nonzero"})
       .Default("extreme");
+  d.Int("search_evaluations", "objective evaluations of each NLopt gain search (analysis condition)")
+      .Positive()
+      .Default(60);
   k.check = [](const Problem& p) {
     const auto& scales = p.controller["scales"];
     for (size_t i = 0; i < scales.size(); ++i)
