@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "internal/lyapunov_solver.h"
 #include "internal/schur_reorder.h"
@@ -150,6 +152,40 @@ Evaluation EvaluateDare(const Equation& eq, const Mat& X) {
   if (eq.has_e) ev.F = eq.Einv * ev.F;
   ev.ok = ev.ok && ev.K.allFinite() && ev.Res.allFinite();
   return ev;
+}
+
+// The residual of the evaluation recomputed in extended precision (long
+// double, 64-bit significand): the double evaluation loses up to
+// cond(R)·u relative in R⁻¹ (CAREX 2.2, cond(R) = 4e8: the double residual
+// reads 5e-13 where the true one is 1e-9). Replaces ev->Res and ev->res_norm;
+// K and F keep their double values (they only steer the Newton step).
+using LMat = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+
+void RecomputeResidualExtended(const Equation& eq, const Mat& Xd, bool discrete, Evaluation* ev) {
+  const LMat A = eq.A.cast<long double>(), B = eq.B.cast<long double>(), Q = eq.Q.cast<long double>(),
+             R = eq.R.cast<long double>(), S = eq.S.cast<long double>(), X = Xd.cast<long double>();
+  LMat Res;
+  if (!discrete) {
+    const LMat XE = eq.has_e ? LMat(X * eq.E.cast<long double>()) : X;
+    const LMat M1 = XE.transpose() * B + S;
+    const LMat AtXE = A.transpose() * XE;
+    Eigen::LLT<LMat> llt(R);
+    if (llt.info() != Eigen::Success) return;
+    Res = AtXE + AtXE.transpose() - M1 * llt.solve(M1.transpose()) + Q;
+  } else {
+    const LMat XB = X * B;
+    const LMat M1 = A.transpose() * XB + S;
+    LMat Rt = R + B.transpose() * XB;
+    Rt = (0.5L * (Rt + Rt.transpose())).eval();
+    Eigen::PartialPivLU<LMat> lu(Rt);
+    const LMat EtXE = eq.has_e ? LMat(eq.E.cast<long double>().transpose() * X * eq.E.cast<long double>()) : X;
+    Res = A.transpose() * X * A - EtXE - M1 * lu.solve(M1.transpose()) + Q;
+  }
+  Res = (0.5L * (Res + Res.transpose())).eval();
+  const Mat Rd = Res.cast<double>();
+  if (!Rd.allFinite()) return;
+  ev->Res = Rd;
+  ev->res_norm = static_cast<double>(Res.norm());
 }
 
 // Newton correction at an evaluation: CARE FᵀN' + N'F = −Res, DARE
@@ -355,6 +391,10 @@ SubspaceStage SchurStage(const Equation& eq, const Prepared& pr, bool discrete, 
   return st;
 }
 
+bool MeetsTolerance(const RiccatiResult& r, double rel_residual_tolerance, const RiccatiOptions& options) {
+  return r.rel_residual <= rel_residual_tolerance || r.backward_error <= options.backward_error_tolerance;
+}
+
 // Newton refinement of the stage's X on the original equation, then the
 // verdict. Each pass computes the correction at the current X, which is also
 // the accuracy estimate.
@@ -372,25 +412,46 @@ RiccatiResult RefineAndAssess(const Equation& eq, const Eigen::LLT<Mat>& r_llt, 
     return result;
   }
   Mat X = std::move(stage.X);
-  Evaluation ev = discrete ? EvaluateDare(eq, X) : EvaluateCare(eq, r_llt, X);
+  auto evaluate = [&](const Mat& Y, bool extended) {
+    Evaluation e = discrete ? EvaluateDare(eq, Y) : EvaluateCare(eq, r_llt, Y);
+    if (extended && e.ok) RecomputeResidualExtended(eq, Y, discrete, &e);
+    return e;
+  };
+  Evaluation ev = evaluate(X, false);
   const double xnorm0 = X.norm();
   result.schur_rel_residual = xnorm0 > 0.0 ? ev.res_norm / xnorm0 : ev.res_norm;
   Eigen::VectorXcd eig;
   bool have_eig = false;
-  for (int it = 0;; ++it) {
-    Mat N;
-    have_eig = ev.ok && NewtonCorrection(eq, d, ev, discrete, &N, &eig);
-    if (!have_eig) break;
-    const double xnorm = X.norm();
-    result.accuracy_estimate = xnorm > 0.0 ? N.norm() / xnorm : N.norm();
-    if (it >= options.max_newton_iterations || N.norm() <= options.newton_step_tolerance * xnorm) break;
-    Mat Xn = X + N;
-    Xn = 0.5 * (Xn + Xn.transpose()).eval();
-    Evaluation evn = discrete ? EvaluateDare(eq, Xn) : EvaluateCare(eq, r_llt, Xn);
-    if (!evn.ok || !(evn.res_norm < ev.res_norm)) break;
-    X = std::move(Xn);
-    ev = std::move(evn);
-    ++result.newton_iterations;
+  // Phase 0 refines with residuals in double; phase 1 (n ≤
+  // options.extended_precision_max_n) continues from its X with residuals in
+  // long double, which is what lets Newton reach the true residual when the
+  // double evaluation cannot see it (CAREX 2.2).
+  const int phases = eq.n <= options.extended_precision_max_n ? 2 : 1;
+  for (int phase = 0; phase < phases; ++phase) {
+    if (phase == 1) {
+      if (!ev.ok) break;
+      RecomputeResidualExtended(eq, X, discrete, &ev);
+      result.extended_precision_residual = true;
+    }
+    for (int it = 0;; ++it) {
+      Mat N;
+      have_eig = ev.ok && NewtonCorrection(eq, d, ev, discrete, &N, &eig);
+      if (!have_eig) break;
+      const double xnorm = X.norm();
+      result.accuracy_estimate = xnorm > 0.0 ? N.norm() / xnorm : N.norm();
+      if (it >= options.max_newton_iterations || N.norm() <= options.newton_step_tolerance * xnorm) break;
+      Mat Xn = X + N;
+      Xn = 0.5 * (Xn + Xn.transpose()).eval();
+      Evaluation evn = evaluate(Xn, phase == 1);
+      if (!evn.ok || !(evn.res_norm < ev.res_norm)) {
+        result.refinement_stagnated = true;
+        break;
+      }
+      result.refinement_stagnated = false;
+      X = std::move(Xn);
+      ev = std::move(evn);
+      ++result.newton_iterations;
+    }
   }
   if (!have_eig) {  // no Schur form of the closed loop from the Newton pass
     Eigen::EigenSolver<Mat> es(ev.F, false);
@@ -418,8 +479,7 @@ RiccatiResult RefineAndAssess(const Equation& eq, const Eigen::LLT<Mat>& r_llt, 
   } else if (!stable || !std::isfinite(result.rel_residual)) {
     result.status = Status::kNoStabilizingSolution;
     result.message = std::string("the computed solution is not stabilising: ") + buf;
-  } else if (result.rel_residual <= options.rel_residual_tolerance ||
-             result.backward_error <= options.backward_error_tolerance) {
+  } else if (MeetsTolerance(result, options.rel_residual_tolerance, options)) {
     result.status = Status::kSolved;
     result.message = buf;
   } else {
@@ -450,14 +510,29 @@ RiccatiResult Solve(const Equation& eq, const RiccatiOptions& options, bool disc
   RiccatiResult best;
   bool have_best = false;
   int passes = 0;
-  // Configurations in order until one ends kSolved: unbalanced, then (when
-  // options.balance) balanced. Balancing is decisive for CAREX 4.4
-  // (‖A‖ ≈ 6e11) but costs accuracy on DAREX 2.5 and CAREX 2.7, so it is the
-  // fallback, not the default path.
-  for (int config = 0; config < (options.balance ? 2 : 1); ++config) {
-    const Prepared pr = Prepare(eq, r_llt, discrete, config == 1);
-    // Scaling ρ: a heuristic first; while the refined result is not kSolved and
-    // ‖X‖_F/ρ is outside [1e-2, 1e2], another pass with ρ = ‖X‖_F.
+  // Configurations: unbalanced, then (when options.balance) balanced, until
+  // a result meets options.rel_residual_target. Balancing is decisive for
+  // CAREX 4.4 (‖A‖ ≈ 6e11) but costs accuracy on DAREX 2.5 and CAREX 2.7, so
+  // it comes first only when it shrinks the Hamiltonian by more than
+  // options.balance_first_ratio (measured by ‖Â‖_F + 2√(‖Ĝ‖_F‖Q̂‖_F), the
+  // smallest ‖Â‖ + ρ‖Ĝ‖ + ‖Q̂‖/ρ over ρ).
+  // The search also ends early when a result is kSolved (within
+  // options.rel_residual_tolerance) and its Newton refinement stagnated: the
+  // accuracy is then limited by the conditioning of the equation, not by the
+  // Schur stage that started it (CAREX 4.4: each further pass costs a
+  // 2n×2n Schur form and none gets below the first).
+  std::vector<Prepared> configs;
+  configs.push_back(Prepare(eq, r_llt, discrete, false));
+  if (options.balance) {
+    configs.push_back(Prepare(eq, r_llt, discrete, true));
+    auto size = [](const Prepared& p) { return p.A.norm() + 2.0 * std::sqrt(p.G.norm() * p.Q.norm()); };
+    if (size(configs[0]) > options.balance_first_ratio * size(configs[1])) std::swap(configs[0], configs[1]);
+  }
+  bool done = false;
+  for (const Prepared& pr : configs) {
+    const bool balanced = !(pr.d.array() == 1.0).all();
+    // Scaling ρ: a heuristic first; while the refined result does not meet
+    // the target and ‖X‖_F/ρ is outside [1e-2, 1e2], another pass with ρ = ‖X‖_F.
     double rho = 1.0;
     if (options.scale) {
       const double qn = pr.Q.norm(), gn = pr.G.norm();
@@ -475,12 +550,14 @@ RiccatiResult Solve(const Equation& eq, const RiccatiOptions& options, bool disc
       const double ratio = st.ok ? st.scaled_norm / rho : 0.0;
       const double next_rho = st.scaled_norm;
       RiccatiResult r = RefineAndAssess(eq, r_llt, pr.d, options, discrete, std::move(st));
-      r.balanced = config == 1;
+      r.balanced = balanced;
       if (!have_best || Rank(r) < Rank(best) || (Rank(r) == Rank(best) && r.rel_residual < best.rel_residual)) {
         best = std::move(r);
         have_best = true;
       }
-      if (best.status == Status::kSolved || !options.scale) break;
+      done = best.status == Status::kSolved &&
+             (MeetsTolerance(best, options.rel_residual_target, options) || best.refinement_stagnated);
+      if (done || !options.scale) break;
       if (!stage_ok) {
         if (rho == 1.0) break;
         rho = 1.0;  // retry unscaled
@@ -489,7 +566,7 @@ RiccatiResult Solve(const Equation& eq, const RiccatiOptions& options, bool disc
       if (!(ratio > 0.0) || (ratio >= 1e-2 && ratio <= 1e2)) break;
       rho = next_rho;
     }
-    if (best.status == Status::kSolved) break;
+    if (done) break;
   }
   best.scaling_passes = passes;
   best.method = discrete ? "DARE: extended symplectic pencil, QR compression, Cayley transform, ordered real Schur "
@@ -520,6 +597,9 @@ Status RiccatiOptions::Validate(std::string* message) const {
   if (max_scaling_passes < 1) return fail("max_scaling_passes must be ≥ 1");
   if (!(newton_step_tolerance >= 0.0)) return fail("newton_step_tolerance must be ≥ 0");
   if (!(rel_residual_tolerance >= 0.0)) return fail("rel_residual_tolerance must be ≥ 0");
+  if (!(rel_residual_target >= 0.0)) return fail("rel_residual_target must be ≥ 0");
+  if (!(balance_first_ratio >= 1.0)) return fail("balance_first_ratio must be ≥ 1");
+  if (extended_precision_max_n < 0) return fail("extended_precision_max_n must be ≥ 0");
   if (!(backward_error_tolerance >= 0.0)) return fail("backward_error_tolerance must be ≥ 0");
   if (!(stability_tolerance >= 0.0 && stability_tolerance < 1.0)) return fail("stability_tolerance must be in [0, 1)");
   if (!(symmetry_tolerance >= 0.0)) return fail("symmetry_tolerance must be ≥ 0");

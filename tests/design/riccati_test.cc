@@ -3,7 +3,8 @@
 // cases). Thresholds come from reference_solver_runs.tsv (scipy 1.10.1 and
 // Octave 7.3 + control 3.4, i.e. SLICOT), read here, never copied by hand:
 // relative residual ≤ max(1e-10, better reference), error against X_ref ≤
-// max(1e-8, better reference); carex_2.6 and scipy_care_case19 ≤ 1e-8.
+// max(1e-8, better reference); carex_2.6 and scipy_care_case19 ≤ 1e-8; every
+// real case ends kSolved.
 // Residuals are recomputed here from the equations, independently of the
 // solver's own evaluation.
 
@@ -20,6 +21,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "support/checkers.h"
@@ -161,21 +163,16 @@ TEST_P(RiccatiCaseTest, AccurateAsTheBetterReference) {
                                    : SolveContinuousAlgebraicRiccati(c.A, c.B, c.Q, c.R, c.S, c.E);
   SCOPED_TRACE(r.Summary());
   const bool hard = c.name == "carex_2.6" || c.name == "scipy_care_case19";
-  // scipy_care_case19 (CAREX 4.4, n = 421): residual 7e-9 here, above the
-  // 1e-10 that kSolved asks for, so it is honestly reported kSolvedInaccurate.
-  if (c.name == "scipy_care_case19") {
-    EXPECT_TRUE(r.status == Status::kSolved || r.status == Status::kSolvedInaccurate) << StatusName(r.status);
-  } else {
-    EXPECT_EQ(r.status, Status::kSolved) << StatusName(r.status);
-  }
+  // kSolved means: relative residual ≤ RiccatiOptions::rel_residual_tolerance
+  // (default 1e-8, the issue's goal for the two hard cases) or backward error
+  // ≤ 1e-13. The tighter per-case bounds are asserted below.
+  EXPECT_EQ(r.status, Status::kSolved) << StatusName(r.status);
   ASSERT_EQ(r.X.rows(), c.A.rows());
   const double rel_res = discrete ? DareResidual(c, r.X) : CareResidual(c, r.X);
-  double bound = hard ? 1e-8 : std::max(1e-10, ref.best_rel_residual);
-  // NOT MET: CAREX 2.2 (cond(R) = 4e8). The long-double residual of the
-  // returned X is 1.2e-9, above scipy's 4.8e-10 (a double evaluation in the
-  // reference run) though below SLICOT's 3.2e-6; the solver's own double
-  // evaluation (Cholesky) reports 4.9e-13. Asserted at what comes out.
-  if (c.name == "carex_2.2") bound = 2e-9;
+  // CAREX 2.2 (cond(R) = 4e8) is measured here like every case, in long
+  // double; scipy's 4.8e-10 in the table is its double evaluation (the exact
+  // residual of scipy's X is 6.2e-10: tests/design/data/carex_2_2_exact_residual.py).
+  const double bound = hard ? 1e-8 : std::max(1e-10, ref.best_rel_residual);
   EXPECT_LE(rel_res, bound) << "better reference " << ref.best_rel_residual;
   // The solver's own (double) figure meets the bound too.
   EXPECT_LE(r.rel_residual, bound);
@@ -209,6 +206,30 @@ INSTANTIATE_TEST_SUITE_P(Public, RiccatiCaseTest, ::testing::ValuesIn(CaseNames(
                            return s;
                          });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(RiccatiCaseTest);
+
+// The status follows the documented tolerances: CAREX 2.6 comes out with a
+// long-double residual of about 9e-10 (backward error about 1e-16); asking
+// for 1e-12 with the backward-error test switched off turns the same
+// solution into kSolvedInaccurate, and the message says why.
+TEST(RiccatiStatus, FollowsTolerances) {
+  const Case c = LoadCase("carex_2.6");
+  const RiccatiResult r = SolveContinuousAlgebraicRiccati(c.A, c.B, c.Q, c.R);
+  ASSERT_EQ(r.status, Status::kSolved) << r.Summary();
+  ASSERT_GT(r.rel_residual, 1e-12) << r.Summary();
+  RiccatiOptions strict;
+  strict.rel_residual_tolerance = 1e-12;
+  strict.rel_residual_target = 1e-12;
+  strict.backward_error_tolerance = 0.0;
+  const RiccatiResult s = SolveContinuousAlgebraicRiccati(c.A, c.B, c.Q, c.R, strict);
+  EXPECT_EQ(s.status, Status::kSolvedInaccurate) << s.Summary();
+  EXPECT_LE(s.rel_residual, 1e-8) << s.Summary();
+  EXPECT_NE(s.message.find("relative residual"), std::string::npos) << s.message;
+  RiccatiOptions bad;
+  bad.balance_first_ratio = 0.5;
+  std::string msg;
+  EXPECT_EQ(bad.Validate(&msg), Status::kInvalidInput);
+  EXPECT_NE(msg.find("balance_first_ratio"), std::string::npos) << msg;
+}
 
 // An unstable mode that B cannot reach: no K moves it, so no stabilising
 // solution exists.
@@ -325,6 +346,31 @@ TEST(RiccatiCommandLine, SizeFieldsMustAgree) {
   const auto q = RunConcord("riccati '" + path2 + "'");
   EXPECT_EQ(q.exit_code, 2);
   EXPECT_NE(q.err.find("symmetric"), std::string::npos) << q.err;
+}
+
+// Bad input: exit status 2, nothing on stdout, and a message on stderr that
+// names the field and the rule.
+TEST(RiccatiCommandLine, BadInputNamesFieldAndRule) {
+  const std::string base = R"("A": [[0, 1], [0, 0]], "Q": [[1, 0], [0, 1]])";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"kind": "care", )" + base + R"(, "B": [[0], [1]], "R": [[-1]]})", "R positive definite"},
+      {R"({"kind": "dare", )" + base + R"(, "B": [[0], [1]], "R": [[-1]]})", "R positive semidefinite"},
+      {R"({"kind": "care", )" + base + R"(, "B": [[0], [1], [2]], "R": [[1]]})", "expects B of size 2×m"},
+      {R"({"kind": "care", )" + base + R"(, "B": [[0], [1]], "R": [[1, 0], [0, 1]]})", "expects R of size 1×1"},
+      {R"({"kind": "care", "A": [[0, 1], [0, 0]], "B": [[0], [1]], "R": [[1]]})", "missing field 'Q'"},
+      {R"({"kind": "lyap", )" + base + R"(, "B": [[0], [1]], "R": [[1]]})", "field 'kind'"},
+      {R"({"kind": "care", )" + base + R"(, "B": [[0], [1]], "R": [[1]], "m": 2})", "'m'"},
+      {R"({"kind": "care", )" + base + R"(, "B": [[0], ["x"]], "R": [[1]]})", "field 'B'"},
+  };
+  int k = 0;
+  for (const auto& [text, expected] : cases) {
+    const std::string path = ::testing::TempDir() + "riccati_bad_" + std::to_string(k++) + ".json";
+    std::ofstream(path) << text;
+    const auto out = RunConcord("riccati '" + path + "' --json");
+    EXPECT_EQ(out.exit_code, 2) << text << "\n" << out.err;
+    EXPECT_NE(out.err.find(expected), std::string::npos) << expected << " not in: " << out.err;
+    EXPECT_TRUE(out.out.empty()) << out.out;
+  }
 }
 
 }  // namespace

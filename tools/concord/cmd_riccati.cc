@@ -103,6 +103,7 @@ int Run(const RiccatiArgs& args, const CommonOptions& common) {
     out["X"] = r.X.size() ? MatrixJson(r.X) : nlohmann::json(nullptr);
     out["K"] = r.K.size() ? MatrixJson(r.K) : nlohmann::json(nullptr);
     out["rel_residual"] = Number(r.rel_residual);
+    out["rel_residual_precision"] = r.extended_precision_residual ? "long double" : "double";
     out["backward_error"] = Number(r.backward_error);
     out["accuracy_estimate"] = Number(r.accuracy_estimate);
     if (discrete)

@@ -38,9 +38,14 @@ bool SolveSmall(const Eigen::Ref<const Eigen::MatrixXd>& Tii, const Eigen::Ref<c
   Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
   for (int b = 0; b < sj; ++b)
     for (int r = 0; r < si; ++r) rhs(b * si + r) = F(r, b);
+  // No rank test: a relative pivot threshold rejects well-separated blocks of
+  // badly scaled forms (CAREX 4.4, ‖T‖ ~ 1e11, has 2×2 blocks with entries of
+  // very different size). Only an exactly zero pivot or a non-finite solution
+  // counts as singular; the Newton step that uses Z is checked by its residual.
   Eigen::FullPivLU<Eigen::MatrixXd> lu(K.topLeftCorner(s, s));
-  if (lu.rank() < s) return false;
+  if (lu.matrixLU().diagonal().cwiseAbs().minCoeff() == 0.0) return false;
   const Eigen::VectorXd x = lu.solve(rhs.head(s));
+  if (!x.allFinite()) return false;
   for (int b = 0; b < sj; ++b)
     for (int r = 0; r < si; ++r) Y(r, b) = x(b * si + r);
   return true;

@@ -46,16 +46,17 @@ struct RiccatiOptions {
   // decomposition, X = ρX̃ with ρ = √(‖Q̂‖_F/‖Ĝ‖_F) (CARE) or
   // ρ = √(‖Q‖_F‖R‖_F)/‖B̂‖_F² (DARE); ρ = 1 when a norm is zero.
   bool scale = true;
-  // When the unbalanced passes do not end kSolved, repeat them after a
+  // When the first passes do not meet rel_residual_target, repeat them after a
   // symplectic diagonal balancing of the Hamiltonian (state scaling x = Dz,
   // D diagonal, powers of 2; the DARE computes D from Â, B̂B̂ᵀ/‖R‖_F, Q).
   bool balance = true;
-  // Schur passes: when a pass does not end kSolved and ‖X‖_F/ρ from it is
+  // Schur passes: when a pass does not meet rel_residual_target and ‖X‖_F/ρ from it is
   // outside [1e-2, 1e2], the next pass uses ρ = ‖X‖_F (a badly chosen ρ hides
   // X in rounding, e.g. DAREX 2.5). The best result is returned.
   int max_scaling_passes = 3;
-  // Newton steps after the Schur solution (0: none). A step is accepted only
-  // if it lowers ‖residual‖_F; otherwise refinement stops.
+  // Newton steps after the Schur solution (0: none), per precision phase (see
+  // extended_precision_max_n). A step is accepted only if it lowers
+  // ‖residual‖_F; otherwise refinement stops.
   int max_newton_iterations = 8;
   // Refinement also stops when the Newton correction satisfies
   // ‖N‖_F ≤ newton_step_tolerance·‖X‖_F (dimensionless).
@@ -63,8 +64,24 @@ struct RiccatiOptions {
   // Status kSolved when ‖residual‖_F ≤ rel_residual_tolerance·‖X‖_F, or when the
   // backward error ‖residual‖_F / (sum of the Frobenius norms of the terms of
   // the equation) ≤ backward_error_tolerance; otherwise kSolvedInaccurate.
-  double rel_residual_tolerance = 1e-10;
+  // The default 1e-8 is the accuracy the issue asks of the hardest public
+  // cases (CAREX 2.6, CAREX 4.4 with n = 421, ‖A‖ ≈ 6e11).
+  double rel_residual_tolerance = 1e-8;
   double backward_error_tolerance = 1e-13;
+  // What the solver aims for: the Schur passes and configurations (scaling,
+  // balancing) are tried until ‖residual‖_F ≤ rel_residual_target·‖X‖_F (or
+  // the backward error meets backward_error_tolerance). The search stops
+  // earlier only when the best result is within rel_residual_tolerance and
+  // its Newton refinement stagnated (a step no longer lowered the residual).
+  double rel_residual_target = 1e-10;
+  // Balance first (instead of as the fallback) when balancing shrinks the
+  // Hamiltonian's size ‖Â‖_F + 2√(‖Ĝ‖_F‖Q̂‖_F) by more than this factor.
+  double balance_first_ratio = 1e4;
+  // For n ≤ this, Newton refinement continues with residuals evaluated in
+  // long double (the residual reported is then that one); the double
+  // evaluation loses up to cond(R)·u (CAREX 2.2). Costs O(n³) long-double
+  // operations per step, hence the limit.
+  int extended_precision_max_n = 200;
   // The closed loop counts as stable when its spectral abscissa is
   // < −stability_tolerance (CARE) or its spectral radius is
   // < 1 − stability_tolerance (DARE). 0: strict (CAREX 2.8 has abscissa −5e-11).
@@ -94,7 +111,9 @@ struct RiccatiResult {
   // DARE: max |λ(E⁻¹(A − BK))|; CARE: NaN.
   double closed_loop_spectral_radius = std::numeric_limits<double>::quiet_NaN();
   double solve_time_s = 0.0;
-  int newton_iterations = 0;
+  int newton_iterations = 0;                 // accepted Newton steps (both precision phases)
+  bool extended_precision_residual = false;  // rel_residual was evaluated in long double
+  bool refinement_stagnated = false;         // the last Newton step tried did not lower the residual
   // Backend details.
   double scaling = 1.0;             // ρ of the pass whose X was refined
   int scaling_passes = 0;           // Schur passes run
