@@ -150,7 +150,7 @@ const Malformed kMalformed[] = {
     {"wrong_vector_size", "x0: [-0.290, 0.581]", "x0: [-0.290, 0.581, 0.3]",
      "agents[2].x0: expected 2 numbers (n = 2, from model.A), got 3"},
     {"nan", "x0: [0.810, -0.645]", "x0: [.nan, -0.645]", "agents[3].x0[0]: must be a finite number"},
-    {"inf", "phi: 0.05", "phi: .inf", "controller.phi: must be a finite number"},
+    {"inf", "phi: 1.0 ", "phi: .inf ", "controller.phi: must be a finite number"},
     {"negative_step", "step_s: 0.1", "step_s: -0.1", "time.step_s: must be > 0, got -0.1"},
     {"negative_horizon", "steps: 100", "horizon_s: -5", "time.horizon_s: must be > 0"},
     {"zero_steps", "steps: 100", "steps: 0", "time.steps: must be ≥ 1"},
@@ -161,7 +161,7 @@ const Malformed kMalformed[] = {
     {"bad_edge_index", "[5, 0]]", "[5, 6]]", "graph.edges[5]: to must be an agent index in [0, 5]"},
     {"zero_scale", "scales: [0.5, 0.8, 0.4, 0.3, 0.6, 0.9]", "scales: [0.5, 0.8, 0.0, 0.3, 0.6, 0.9]",
      "controller.scales[2]: scales must be non-zero"},
-    {"quoted_number", "phi: 0.05", "phi: \"0.05\"", "controller.phi: expected a number (not a quoted string)"},
+    {"quoted_number", "phi: 1.0 ", "phi: \"1.0\" ", "controller.phi: expected a number (not a quoted string)"},
     {"truncated", "", "", "missing required field"},  // built below: the first 40% of the file
 };
 
