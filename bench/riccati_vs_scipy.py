@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Times scipy.linalg.solve_continuous_are / solve_discrete_are on the real
 cases of ../shared/data/riccati/ and prints one JSON object
-{name: {"time_s": median wall time, "rel_residual": ||Res||_F/||X||_F, "runs": k}}.
+{name: {"time_s": median wall time, "rel_residual": ||Res||_F/||X||_F (double),
+"runs": k, "X": scipy's solution}}; the C++ side evaluates both solutions'
+residuals with the same long-double evaluator.
 Called by bench/riccati_vs_scipy.cc in the same run (same matrices, same machine).
 Usage: riccati_vs_scipy.py DATA_DIR/riccati [name ...]"""
 import glob, json, os, statistics, sys, time
@@ -53,7 +55,8 @@ def main():
             out[d["name"]] = {"error": err}
             continue
         res = np.linalg.norm(residual(d["kind"], A, B, Q, R, S, E, X)) / np.linalg.norm(X)
-        out[d["name"]] = {"time_s": statistics.median(times), "rel_residual": float(res), "runs": runs}
+        out[d["name"]] = {"time_s": statistics.median(times), "rel_residual": float(res), "runs": runs,
+                          "X": X.tolist()}
     print(json.dumps(out))
 
 
