@@ -21,13 +21,20 @@ model:
   case: case2
   gain_sign: 1.0
 
-# "randomly selected from (-1.6, 2)": CHOICE numpy default_rng(52).uniform(-1.6, 2, (4, 4))
-# rounded to 3 digits; x0 = [x11, x12, x21, x22].
+# "randomly selected from (-1.6, 2)": CHOICE numpy default_rng(52): x_{i,1} =
+# uniform(-1.5, 1.5, (4, 2)), then x_{i,2} = uniform(-1.6, 2, (4, 2)), rounded to
+# 3 digits; x0 = [x11, x12, x21, x22]. The outputs are drawn from (-1.5, 1.5),
+# not the printed (-1.6, 2): that range reaches k_b(0) = 2 itself, and a start
+# within ~0.2 of a bound (the first draw of the printed range put x_{2,12} at
+# 1.886) gives psi ~ 160, alpha_1(0) ~ 1e7 and a Nussbaum rate
+# d zeta_2/dt ~ 1e15 at t = 0: the integration stops with a step-size
+# underflow at t = 0 (measured, issue 9). |x_{i,1k}(0)| < 1.5 keeps every
+# output at least 0.5 from its bounds, as case 1's range does (about 0.2).
 agents:
-  - x0: [0.617, 0.467, 0.270, -1.577]
-  - x0: [0.381, 1.886, -0.167, -1.543]
-  - x0: [-0.722, 1.807, 1.626, 0.106]
-  - x0: [-1.178, -1.316, 1.938, -1.368]
+  - x0: [0.347, 0.223, -0.722, 1.807]
+  - x0: [0.059, -1.481, 1.626, 0.106]
+  - x0: [0.151, 1.405, -1.178, -1.316]
+  - x0: [-0.306, -1.452, 1.938, -1.368]
 
 graph:              # CHOICE: the same graph as case 1
   directed: true

@@ -2,6 +2,9 @@
 // with unknown control directions (Nussbaum gains) and time-varying
 // asymmetric output constraints. Issue 9 extends this schema.
 
+#include "concord/online/nussbaum_gain.h"
+#include "concord/problems/input_error.h"
+#include "concord/problems/problem.h"
 #include "concord/problems/scenario_registry.h"
 #include "kinds/rbf_schema.h"
 
@@ -39,8 +42,37 @@ const bool kRegistered = [] {
   filter.Vector("beta", "any", "β_{i,k}").Positive().Required();
   c.Map("filter", filter, "the filter (5.19) that replaces the virtual controls' derivatives").Required();
   c.Map("rbf", internal::RbfSchema(), "RBF network W_iᵀφ(Z_i)").Required();
-  c.Matrix("g_p1", "q", "any", "case 2: the known full-row-rank factor g_{p1} of g = g_{p1} g_{p2} (Assumption 5.7)")
+  c.Matrix("g_p1", "q", "any",
+           "case 2: the known full-row-rank factor g_{p1} of g = g_{p1} g_{p2} (Assumption 5.7), used by (5.28). "
+           "thesis_ch5_case2.yaml: g_{p1} = [2 1 0; 0 2 1] and the unknown g_{p2}(t) = [1 + 0.1 sin t, 0, 0; 0, 1, 0; "
+           "0, 0.2 sin t, 1], whose product is the printed g = [2 + 0.2 sin t, 1, 0; 0, 2 + 0.2 sin t, 1]")
       .DefaultDoc("absent (case 1)");
+  Schema integ("how `concord simulate` integrates the continuous-time closed loop (not part of the law)");
+  integ
+      .String("method",
+              "rosenbrock4: linearly implicit, L-stable, for the stiff loop the Nussbaum gain creates (the default); "
+              "dormand_prince5: explicit (crawls once |N(ζ)| is large)")
+      .Choices({"rosenbrock4", "dormand_prince5"})
+      .Default("rosenbrock4");
+  integ.Number("tolerance", "absolute and relative local error tolerance").Positive().Default(1e-5);
+  integ.Number("initial_step_s", "first trial step, s (the start is violent)").Positive().Default(1e-7);
+  integ.Number("max_step_s", "largest step, s (0: no limit beyond the output samples' dense output)")
+      .NonNegative()
+      .Default(0.0);
+  c.Map("integrator", integ, "closed-loop integrator of the simulation").DefaultDoc("{} with the defaults");
+  // N(ζ) and ζ(0) are checked when the file is loaded: e^{ζ²} cos(πζ/2)
+  // from the thesis' ζ(0) = 3.1π starts at |N| ≈ 1e41 (NussbaumGainOptions).
+  k.check = [](const Problem& p) {
+    online::NussbaumGainOptions o;
+    const std::string name = p.controller["nussbaum"].get<std::string>();
+    if (!online::ParseNussbaumType(name, &o.type)) throw InputError("controller.nussbaum", "unknown N(ζ)", name);
+    o.zeta0 = p.controller["zeta0"].get<double>();
+    std::string why;
+    if (o.Validate(&why) != Status::kSolved) {
+      throw InputError("controller.nussbaum", "with controller.zeta0 = " + p.controller["zeta0"].dump() + ": " + why,
+                       name);
+    }
+  };
   return RegisterControllerKind(std::move(k));
 }();
 

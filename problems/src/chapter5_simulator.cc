@@ -7,11 +7,24 @@
 // [x_i (4), adaptive state of online::NussbaumMimoController (8)] for every
 // agent i; the controllers are evaluated inside the right-hand side with
 // the neighbours' messages [x_{j,1}, χ_{j,1}] of the same instant.
-// Integrator (AdaptiveIntegrator): case 1 Dormand–Prince 5(4); case 2
-// Rosenbrock 4 (stiff, NOTES.md) with a forward-difference Jacobian; both
-// with absolute and relative tolerance 1e-7, first step 1e-7 s (the start is
-// violent: |u| reaches ~1e4–1e7 within milliseconds), largest step
-// `time.step_s`; samples every `time.step_s` by dense output.
+// Integrator (AdaptiveIntegrator, `controller.integrator`): Rosenbrock 4
+// (linearly implicit, L-stable) by default, with the Jacobian by forward
+// differences coloured by the graph (ClosedLoop::Jacobian: 16 evaluations of
+// the right-hand side instead of 50 for four agents). Why not explicit: once
+// the Nussbaum arguments have swept (ζ_{i,2} reaches 80–310 within the first
+// 0.1 s of case 1), |N(ζ)| ~ 1e4–1e5 and the closed loop has real
+// eigenvalues down to about −2.4e5 s⁻¹ (measured by a finite-difference
+// Jacobian at t = 0.05 … 0.3 s) beside its step-1 modes near −600 ± 230i:
+// Dormand–Prince is held to steps of ~1.5e-5 s by stability (70 000 steps
+// per simulated second, also with the tolerance at 1e-4), fixed RK4 would
+// need h < 2.8/2.4e5 ≈ 1.2e-5 s. Rosenbrock's steps are set by accuracy.
+// Tolerance (absolute = relative) 1e-5 by default: on case 1's first second
+// it changes tracking_rms_last_20pct by 5e-4 relative and the final ζ by
+// < 1e-6 relative against 1e-7, at a quarter of the steps. First step 1e-7 s
+// (the start is violent), no largest step; samples every `time.step_s` by
+// dense output. The sampled inputs are sensitive: u = N(ζ_p) v_p z_p
+// amplifies the integration error of z_p by |N v| ~ 1e6, so the input
+// curves show noise of that size between samples (the states do not).
 //
 // Metrics (summary.json):
 //  * min_constraint_margin: min over agents, output entries k and every
@@ -179,6 +192,7 @@ class ClosedLoop {
   }
 
   void Rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& s, Eigen::Ref<Eigen::VectorXd> ds) {
+    ++rhs_calls_;
     (void)Controls(t, s);  // a failed step gives u = 0 and frozen adaptation; the record path reports it
     const int n = p_.num_agents();
     for (int i = 0; i < n; ++i) {
@@ -190,6 +204,47 @@ class ClosedLoop {
       }
       ds.segment(block_ * i + kStates, adaptive_) = controllers_[i].AdaptiveStateDerivative();
     }
+  }
+
+  // ∂f/∂s and ∂f/∂t of Rhs by forward differences, using the structure:
+  // agent i's derivatives depend on its own block and on the outputs x_{j,1}
+  // of its in-neighbours only (through χ_{j,1}). Columns whose dependent
+  // agents do not overlap are perturbed together (greedy colouring, built
+  // once), so one Jacobian costs 2 + (number of colours) evaluations of Rhs
+  // instead of 2 + the state size. Perturbation: fd_step·max(1, |s_c|).
+  void Jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& s, Eigen::Ref<Eigen::MatrixXd> dfds,
+                Eigen::Ref<Eigen::VectorXd> dfdt) {
+    const Eigen::Index size = s.size();
+    if (colours_.empty()) BuildColouring();
+    fd_s_ = s;
+    fd_f0_.resize(size);
+    fd_f1_.resize(size);
+    fd_h_.resize(size);
+    Rhs(t, fd_s_, fd_f0_);
+    dfds.setZero();
+    for (const std::vector<int>& group : colours_) {
+      for (int c : group) {
+        fd_h_[c] = fd_step_ * std::fmax(1.0, std::fabs(s[c]));
+        fd_s_[c] = s[c] + fd_h_[c];
+      }
+      Rhs(t, fd_s_, fd_f1_);
+      for (int c : group) {
+        for (int a : dependents_[c]) {
+          dfds.block(block_ * a, c, block_, 1) =
+              (fd_f1_.segment(block_ * a, block_) - fd_f0_.segment(block_ * a, block_)) / fd_h_[c];
+        }
+        fd_s_[c] = s[c];
+      }
+    }
+    const double ht = fd_step_ * std::fmax(1.0, std::fabs(t));
+    Rhs(t + ht, fd_s_, fd_f1_);
+    dfdt = (fd_f1_ - fd_f0_) / ht;
+    ++jacobians_;
+  }
+  long rhs_calls() const { return rhs_calls_; }
+  int colours() {
+    if (colours_.empty()) BuildColouring();
+    return static_cast<int>(colours_.size());
   }
 
   // min over agents and entries of the distance to the bounds at (t, s).
@@ -219,6 +274,45 @@ class ClosedLoop {
   std::vector<std::vector<online::NeighbourMessage>> neighbours_;
   Eigen::VectorXd pinning_;
   Eigen::MatrixXd messages_, u_;
+  // Jacobian structure and workspace.
+  double fd_step_ = 1.4901161193847656e-08;   // √ε
+  std::vector<std::vector<int>> dependents_;  // column → agents whose derivatives depend on it
+  std::vector<std::vector<int>> colours_;     // groups of columns perturbed together
+  Eigen::VectorXd fd_s_, fd_f0_, fd_f1_, fd_h_;
+  long jacobians_ = 0;
+  long rhs_calls_ = 0;
+
+  void BuildColouring() {
+    const int n = p_.num_agents();
+    dependents_.assign(block_ * n, {});
+    for (int a = 0; a < n; ++a) {
+      for (int l = 0; l < block_; ++l) {
+        std::vector<int>& d = dependents_[block_ * a + l];
+        d.push_back(a);
+        if (l < kOutputs) {
+          for (int i = 0; i < n; ++i) {
+            if (i != a && p_.graph.adjacency()(i, a) > 0.0) d.push_back(i);
+          }
+        }
+      }
+    }
+    std::vector<std::vector<bool>> used;  // colour → agents already touched
+    colours_.clear();
+    for (int c = 0; c < block_ * n; ++c) {
+      size_t k = 0;
+      for (; k < colours_.size(); ++k) {
+        bool free = true;
+        for (int a : dependents_[c]) free = free && !used[k][a];
+        if (free) break;
+      }
+      if (k == colours_.size()) {
+        colours_.emplace_back();
+        used.emplace_back(n, false);
+      }
+      colours_[k].push_back(c);
+      for (int a : dependents_[c]) used[k][a] = true;
+    }
+  }
 };
 
 struct Ch5Run {
@@ -235,6 +329,7 @@ struct Ch5Run {
   std::string reason;
   double t_reached = 0.0;
   long steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0;
+  int jacobian_colours = 0;
   double wall_s = 0.0;
   bool case2 = false;
   int block = 0, input_count = 2, agents = 0;
@@ -250,15 +345,21 @@ Ch5Run Run(const Problem& p, ProgressReporter* progress) {
   run.agents = p.num_agents();
   run.horizon = p.time.horizon_s;
   const double dt = p.time.step_s;
+  const nlohmann::json& ij = p.controller["integrator"];
   models::AdaptiveIntegratorOptions io;
-  io.method = loop.case2() ? models::AdaptiveMethod::kRosenbrock4 : models::AdaptiveMethod::kDormandPrince5;
-  io.absolute_tolerance = 1e-7;
-  io.relative_tolerance = 1e-7;
-  io.initial_step_s = std::fmin(1e-7, dt);
-  io.max_step_s = dt;
-  models::AdaptiveIntegrator integ([&loop](double t, const Eigen::Ref<const Eigen::VectorXd>& s,
-                                           Eigen::Ref<Eigen::VectorXd> ds) { loop.Rhs(t, s, ds); },
-                                   io);
+  io.method = ij["method"].get<std::string>() == "dormand_prince5" ? models::AdaptiveMethod::kDormandPrince5
+                                                                   : models::AdaptiveMethod::kRosenbrock4;
+  io.absolute_tolerance = ij["tolerance"].get<double>();
+  io.relative_tolerance = io.absolute_tolerance;
+  io.initial_step_s = std::fmin(ij["initial_step_s"].get<double>(), dt);
+  io.max_step_s = ij["max_step_s"].get<double>();
+  models::AdaptiveIntegrator integ(
+      [&loop](double t, const Eigen::Ref<const Eigen::VectorXd>& s, Eigen::Ref<Eigen::VectorXd> ds) {
+        loop.Rhs(t, s, ds);
+      },
+      io,
+      [&loop](double t, const Eigen::Ref<const Eigen::VectorXd>& s, Eigen::Ref<Eigen::MatrixXd> dfds,
+              Eigen::Ref<Eigen::VectorXd> dfdt) { loop.Jacobian(t, s, dfds, dfdt); });
   const Eigen::VectorXd s0 = loop.InitialState();
   integ.Initialize(0.0, s0);
 
@@ -323,7 +424,8 @@ Ch5Run Run(const Problem& p, ProgressReporter* progress) {
   run.completed = ok;
   if (ok) run.status = "completed";
   run.steps = integ.steps();
-  run.rhs_evaluations = integ.rhs_evaluations();
+  run.rhs_evaluations = loop.rhs_calls();  // the integrator's and the Jacobian's
+  run.jacobian_colours = loop.colours();
   run.jacobian_evaluations = integ.jacobian_evaluations();
   run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return run;
@@ -373,10 +475,11 @@ nlohmann::json Summary(const Problem& p, const Ch5Run& run, const std::vector<do
     j["final_zeta"] = zeta;
   }
   j["gain_signs"] = signs;
-  j["integrator"] = run.case2 ? "rosenbrock4" : "dormand_prince5";
+  j["integrator"] = p.controller["integrator"];
   j["steps"] = run.steps;
   j["rhs_evaluations"] = run.rhs_evaluations;
   j["jacobian_evaluations"] = run.jacobian_evaluations;
+  j["jacobian_colours"] = run.jacobian_colours;
   j["wall_s"] = run.wall_s;
   j["failure"] =
       run.completed ? nlohmann::json(nullptr) : nlohmann::json({{"status", run.status}, {"reason", run.reason}});

@@ -1,0 +1,136 @@
+// Chapter 5 scenario runner (issue 9): the Section 5.4 cases and the
+// flipped-sign variant of case 1, loaded from problems/data and run through
+// the registered simulator exactly as `concord simulate` calls it, plus the
+// CLI's rejection of e^{ζ²} cos(πζ/2) from ζ(0) = 3.1π (RunConcord).
+//
+// Horizons are shortened with --set (the files' 30 s take about a minute
+// each in Release, see problems/data/thesis_ch5_*.yaml) to keep each test
+// small also under ASan. The closed loop settles within ~0.3 s (the step-1
+// modes are near −600 s⁻¹, the step-2 modes −2e4 … −2e5 s⁻¹ once ζ has
+// swept), so the last fifth of a 1 s run is after the transient.
+//
+// Tracking bounds (not the measured values plus slack): the RMS error over
+// the last 20 % must be below 1 % of the leader's amplitude (0.2 in case 1,
+// 1.5 in case 2). The followers start 0.1–0.6 away from y_r(0); an error
+// of that order, or the leader's own swing, means "not tracking"; 1 % of
+// the swing is a hundredfold reduction and far inside the constraint
+// corridor (≥ 0.4 wide). Measured when written: case 1 ≈ 7.5e-4, flipped
+// ≈ see the printed line, case 2 see the printed line.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "concord/problems/problem_loader.h"
+#include "concord/problems/scenario_registry.h"
+#include "support/checkers.h"
+
+namespace concord::problems {
+namespace {
+
+using concord::testing::RunConcord;
+using concord::testing::SourcePath;
+
+std::filesystem::path OutDir(const std::string& name) {
+  return std::filesystem::path(CONCORD_BINARY_DIR) / "test-output" / "chapter5" / name;
+}
+
+nlohmann::json Simulate(const std::string& file, const std::vector<std::string>& sets, int* exit_code) {
+  const Problem p = LoadProblemFile(SourcePath("problems/data/" + file + ".yaml"), sets);
+  const Simulator* sim = FindSimulator(p.controller_kind);
+  EXPECT_NE(sim, nullptr);
+  if (sim == nullptr) return {};
+  SimulateRequest r;
+  r.problem = &p;
+  r.out_dir = OutDir(file);
+  std::filesystem::remove_all(r.out_dir);
+  std::filesystem::create_directories(r.out_dir);
+  const SimulateOutcome o = (*sim)(r);
+  *exit_code = o.exit_code;
+  std::ifstream in(r.out_dir / "summary.json");
+  EXPECT_TRUE(in.good()) << "summary.json not written";
+  if (!in.good()) return o.summary;
+  const nlohmann::json written = nlohmann::json::parse(in);
+  for (const char* key : {"min_constraint_margin", "tracking_rms_last_20pct", "max_abs_input", "finite"}) {
+    EXPECT_TRUE(written.contains(key)) << key;
+    EXPECT_EQ(written[key], o.summary[key]) << key;
+  }
+  for (const char* f : {"states.csv", "inputs.csv", "adaptive.csv", "index.html"}) {
+    EXPECT_TRUE(std::filesystem::exists(r.out_dir / f)) << f;
+  }
+  std::printf("%s: %s\n", file.c_str(), o.text.c_str());
+  return o.summary;
+}
+
+void ExpectTracks(const nlohmann::json& j, int code, double rms_bound) {
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(code, 0);
+  EXPECT_EQ(j["status"], "completed") << j.dump();
+  EXPECT_TRUE(j["finite"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["t_reached_s"].get<double>(), j["horizon_s"].get<double>());
+  EXPECT_GT(j["min_constraint_margin"].get<double>(), 0.0);
+  ASSERT_TRUE(j["tracking_rms_last_20pct"].is_number());
+  EXPECT_LT(j["tracking_rms_last_20pct"].get<double>(), rms_bound);
+  EXPECT_GT(j["max_abs_input"].get<double>(), 0.0);
+}
+
+const std::vector<std::string> kShort = {"time.horizon_s=1", "time.step_s=0.01"};
+
+// Case 1 (square): bound 1 % of the leader's amplitude 0.2.
+TEST(Chapter5Scenarios, Case1KeepsTheConstraintsAndTracks) {
+  int code = -1;
+  const nlohmann::json j = Simulate("thesis_ch5_case1", kShort, &code);
+  ExpectTracks(j, code, 0.01 * 0.2);
+  for (const char* f : {"fig5_5_x11.svg", "fig5_6_x12.svg", "fig5_7_x2.svg", "fig5_8_inputs.svg", "fig5_9_zeta.svg",
+                        "fig5_9_gain.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(OutDir("thesis_ch5_case1") / f)) << f;
+  }
+  // ζ only grows ((5.13): ζ̇ = v‖z‖² ≥ 0) from 3.1π.
+  for (const auto& agent : j["final_zeta"]) {
+    for (const auto& z : agent) EXPECT_GE(z.get<double>(), 3.1 * M_PI);
+  }
+}
+
+// The flipped-sign variant: agent 0's g is −diag(1 + x²), the controller is
+// not told. Same bound as case 1.
+TEST(Chapter5Scenarios, Case1WithAFlippedControlDirectionStillTracks) {
+  int code = -1;
+  const nlohmann::json j = Simulate("thesis_ch5_case1_flipped", kShort, &code);
+  ExpectTracks(j, code, 0.01 * 0.2);
+  EXPECT_EQ(j["gain_signs"][0].get<double>(), -1.0);
+  EXPECT_EQ(j["gain_signs"][1].get<double>(), 1.0);
+}
+
+// Case 2 (non-square, law (5.28) with g_p1): bound 1 % of the leader's amplitude 1.5.
+TEST(Chapter5Scenarios, Case2KeepsTheConstraintsAndTracks) {
+  int code = -1;
+  const nlohmann::json j = Simulate("thesis_ch5_case2", kShort, &code);
+  ExpectTracks(j, code, 0.01 * 1.5);
+  for (const char* f : {"fig5_10_x11.svg", "fig5_11_x12.svg", "fig5_12_x2.svg", "fig5_13_inputs.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(OutDir("thesis_ch5_case2") / f)) << f;
+  }
+}
+
+// e^{ζ²} cos(πζ/2) from ζ(0) = 3.1π (|N| ≈ 1.4e41 at the start) is bad input:
+// exit 2 naming the field, before anything runs.
+TEST(Chapter5Scenarios, CliRejectsTheExponentialNussbaumFromTheThesisStart) {
+  const auto r = RunConcord("simulate " + SourcePath("problems/data/thesis_ch5_case1.yaml") + " --out " +
+                            OutDir("rejected").string() + " --set controller.nussbaum=exp_zeta2_cos");
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("controller.nussbaum"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("exp_zeta2_cos"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("9.73"), std::string::npos) << r.err;  // the value of zeta0
+  // The same kind from a small start is accepted by the check (inspect only validates).
+  const auto ok = RunConcord("inspect " + SourcePath("problems/data/thesis_ch5_case1.yaml") +
+                             " --set controller.nussbaum=exp_zeta2_cos --set controller.zeta0=1.5");
+  EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
+}
+
+}  // namespace
+}  // namespace concord::problems
