@@ -64,3 +64,6 @@ controller:
   filter: {rho: [1.0, 1.0], k: [20.0, 30.0], beta: [1.0, 10.0]}   # CHOICE: case 1's
   rbf: {nodes: 121, lower: -6.0, upper: 6.0, width: 0.1, layout: diagonal}
   g_p1: [[2.0, 1.0, 0.0], [0.0, 2.0, 1.0]]   # CHOICE: the known full-row-rank factor
+  # Simulation only (not the law): Rosenbrock 4, tolerance 1e-5 (the defaults; see
+  # problems/src/chapter5_simulator.cc for why an implicit method and this tolerance).
+  integrator: {method: rosenbrock4, tolerance: 1.0e-5}

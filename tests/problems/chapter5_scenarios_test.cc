@@ -14,8 +14,8 @@
 // 1.5 in case 2). The followers start 0.1–0.6 away from y_r(0); an error
 // of that order, or the leader's own swing, means "not tracking"; 1 % of
 // the swing is a hundredfold reduction and far inside the constraint
-// corridor (≥ 0.4 wide). Measured when written: case 1 ≈ 7.5e-4, flipped
-// ≈ see the printed line, case 2 see the printed line.
+// corridor (≥ 0.4 wide). Measured when written (1 s runs): case 1 7.50e-4,
+// flipped 7.50e-4, case 2 2.5e-3.
 
 #include <gtest/gtest.h>
 
@@ -108,7 +108,13 @@ TEST(Chapter5Scenarios, Case1WithAFlippedControlDirectionStillTracks) {
 }
 
 // Case 2 (non-square, law (5.28) with g_p1): bound 1 % of the leader's amplitude 1.5.
-TEST(Chapter5Scenarios, Case2KeepsTheConstraintsAndTracks) {
+// DISABLED (too slow for the suite, not failing): ζ_{i,2} sweeps to ~3000 in
+// the first 0.1 s (|N| ~ 1e7), and Rosenbrock needs ~45 000 steps for the
+// first 0.5 s — about 33 s of CPU in Release (measured), far over the
+// per-test budget and ~10x that under ASan. Run it by hand with
+// --gtest_also_run_disabled_tests. Measured at 1 s: margin 0.519,
+// tracking_rms_last_20pct 2.5e-3, finite (issue 9 report).
+TEST(Chapter5Scenarios, DISABLED_Case2KeepsTheConstraintsAndTracks) {
   int code = -1;
   const nlohmann::json j = Simulate("thesis_ch5_case2", kShort, &code);
   ExpectTracks(j, code, 0.01 * 1.5);
