@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 #include <new>
 #include <random>
 #include <set>
@@ -148,10 +149,17 @@ TEST(RbfNetwork, EvaluationDoesNotAllocate) {
   const long after = g_allocations.load();
   EXPECT_EQ(after - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
-  // The counter itself works: an Eigen temporary is seen.
-  Eigen::VectorXd tmp = Eigen::VectorXd::Zero(1000);
+  // The counter itself works: an operator new is seen, and outside ASan
+  // builds (where malloc is interposed) an Eigen temporary too.
+  auto owned = std::make_unique<double[]>(1000);
   EXPECT_GT(g_allocations.load(), after);
+  EXPECT_EQ(owned[999], 0.0);
+#if !defined(__SANITIZE_ADDRESS__)
+  const long before_eigen = g_allocations.load();
+  Eigen::VectorXd tmp = Eigen::VectorXd::Zero(1000);
+  EXPECT_GT(g_allocations.load(), before_eigen);
   EXPECT_EQ(tmp.size(), 1000);
+#endif
 }
 
 TEST(RbfNetwork, RejectsBadOptionsWithTheField) {
