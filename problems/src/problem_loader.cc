@@ -67,6 +67,11 @@ Schema OutputSchema() {
   Schema s("what simulate / reproduce write");
   s.Int("csv_every", "write every k-th sample to the CSV time series").Min(1).Default(1);
   s.Bool("figures", "write SVG figures").Default(true);
+  s.Number("reproduce_horizon_s",
+           "simulated time `concord reproduce` uses for this scenario instead of time.horizon_s (for scenarios too "
+           "slow for the report; summary.json of the report says which horizon ran), s")
+      .Positive()
+      .DefaultDoc("time.horizon_s");
   return s;
 }
 

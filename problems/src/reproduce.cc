@@ -144,6 +144,19 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
     Problem problem;
     try {
       problem = LoadProblemFile(file.string(), options.sets);
+      // A scenario too slow for the report says so with output.reproduce_horizon_s;
+      // an explicit --set time.* of the user wins.
+      const bool user_time = std::any_of(options.sets.begin(), options.sets.end(),
+                                         [](const std::string& s) { return s.rfind("time.", 0) == 0; });
+      if (problem.output.contains("reproduce_horizon_s") && !user_time) {
+        std::ostringstream set;
+        set.precision(17);
+        set << "time.horizon_s=" << problem.output["reproduce_horizon_s"].get<double>();
+        std::vector<std::string> sets = options.sets;
+        sets.push_back(set.str());
+        problem = LoadProblemFile(file.string(), sets);
+        sj["reproduce_horizon_s"] = problem.time.horizon_s;
+      }
     } catch (const std::exception& e) {
       all_ok = false;
       sj["status"] = "invalid";

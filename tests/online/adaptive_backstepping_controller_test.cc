@@ -3,11 +3,6 @@
 // central finite differences and against the hand-derived n = 2 formulas,
 // setup checks, and the allocation-free step.
 
-// The counting operator new/delete below pair malloc with free; GCC 12 at -O2
-// flags the inlined gtest `new TestClass` as mismatched (a false positive for
-// a replaced global operator new).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
 #include "concord/online/adaptive_backstepping_controller.h"
 
 #include <gtest/gtest.h>
@@ -19,17 +14,7 @@
 #include <random>
 #include <vector>
 
-// ---- allocation counter ------------------------------------------------------
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "support/allocation_counter.h"
 
 namespace concord::online {
 namespace {
@@ -299,14 +284,14 @@ TEST(AdaptiveBacksteppingController, StepIsAllocationFreeAndHoldsBetweenEvents) 
     Eigen::VectorXd u(1);
     std::vector<AgentInputs> inputs;
     for (int k = 0; k < 50; ++k) inputs.push_back(f.Inputs(1e-3 * k));
-    const long before = g_allocations.load();
+    const long before = concord::testing::AllocationCount();
     Status worst = Status::kSolved;
     for (int k = 0; k < 50; ++k) {
       f.x[0] += 1e-3;  // the plant moves
       const Status s = f.controller.Step(inputs[k], u);
       if (s != Status::kSolved) worst = s;
     }
-    const long after = g_allocations.load();
+    const long after = concord::testing::AllocationCount();
     EXPECT_EQ(worst, Status::kSolved);
     EXPECT_EQ(after - before, 0) << "Step() allocated at order " << n;
     // The held input equals the candidate of the last event.

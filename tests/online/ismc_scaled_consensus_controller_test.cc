@@ -25,38 +25,7 @@
 #include "concord/models/chemical_reactor.h"
 #include "concord/models/graph.h"
 #include "concord/models/linear_delay_agent.h"
-
-// ---- allocation counter ------------------------------------------------------
-// operator new is replaced (as in tests/models); Eigen's dynamic temporaries use
-// std::malloc, not operator new, so outside ASan (which owns malloc) malloc and
-// realloc are interposed too: the executable's definitions take precedence over
-// libc's for every shared library, libconcord_online included.
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-#if !defined(__SANITIZE_ADDRESS__)
-#define CONCORD_TEST_COUNTS_MALLOC 1
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void* malloc(std::size_t size) {
-  ++g_allocations;
-  return __libc_malloc(size);
-}
-extern "C" void* realloc(void* p, std::size_t size) {
-  ++g_allocations;
-  return __libc_realloc(p, size);
-}
-#endif
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-__attribute__((noinline)) void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-__attribute__((noinline)) void operator delete(void* p) noexcept { std::free(p); }
-__attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "support/allocation_counter.h"
 
 namespace concord::online {
 namespace {
@@ -226,7 +195,7 @@ RunResult RunRing(double epsilon, bool periodic, double w_scale, int steps,
     const double d_real = std::abs(std::sin(static_cast<double>(k)));
     const int d = models::RoundDelay(d_real, models::DelayRounding::kNearest, 1);
     w(0) = w_scale * std::abs(std::sin(static_cast<double>(k)));
-    const long before = g_allocations.load();
+    const long before = concord::testing::AllocationCount();
     bool ok = true;
     for (int i = 0; i < N; ++i) {
       ok = ok && ctrl[i].SetDelay(d_real) == Status::kSolved;
@@ -242,7 +211,7 @@ RunResult RunRing(double epsilon, bool periodic, double w_scale, int steps,
       ok = ok && ctrl[i].Step(inputs[i], u) == Status::kSolved;
       u_all(0, i) = u(0);
     }
-    r.allocations += g_allocations.load() - before;
+    r.allocations += concord::testing::AllocationCount() - before;
     EXPECT_TRUE(ok) << "k = " << k;
     for (int i = 0; i < N; ++i) {
       const double s = ctrl[i].surface().s()(0);
@@ -351,15 +320,15 @@ TEST(IsmcScaledConsensusController, AtEventsSurfaceRunsAndAllocatesNothing) {
 
 // The counter can fail: an Eigen heap temporary and a std::vector are counted.
 TEST(IsmcScaledConsensusController, AllocationCounterSeesEigenAndOperatorNew) {
-  long before = g_allocations.load();
+  long before = concord::testing::AllocationCount();
   std::vector<int>* v = new std::vector<int>(100, 1);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(concord::testing::AllocationCount() - before, 0);
   delete v;
 #if defined(CONCORD_TEST_COUNTS_MALLOC)
-  before = g_allocations.load();
+  before = concord::testing::AllocationCount();
   const Eigen::MatrixXd a = Eigen::MatrixXd::Constant(8, 8, 0.5);
   const Eigen::VectorXd y = a * Eigen::VectorXd::Ones(8);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(concord::testing::AllocationCount() - before, 0);
   EXPECT_NEAR(y(0), 4.0, 1e-15);
 #endif
 }

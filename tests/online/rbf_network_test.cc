@@ -12,32 +12,7 @@
 #include <string>
 #include <vector>
 
-// ---- allocation counter ----------------------------------------------------
-// Every C++ allocation goes through the operator new below; outside
-// AddressSanitizer builds, plain malloc (Eigen's allocator) is interposed too.
-namespace {
-std::atomic<long> g_allocations{0};
-}
-#if !defined(__SANITIZE_ADDRESS__)
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-#endif
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "support/allocation_counter.h"
 
 namespace concord::online {
 namespace {
@@ -141,23 +116,23 @@ TEST(RbfNetwork, EvaluationDoesNotAllocate) {
   Eigen::VectorXd phi(41), w = Eigen::VectorXd::Ones(41);
   const double z[3] = {0.1, 0.2, 0.3};
   double sink = 0.0;
-  const long before = g_allocations.load();
+  const long before = concord::testing::AllocationCount();
   for (int k = 0; k < 100; ++k) {
     net.Evaluate(z, phi);
     sink += net.SquaredNorm(z) + net.Output(w, z) + phi[3];
   }
-  const long after = g_allocations.load();
+  const long after = concord::testing::AllocationCount();
   EXPECT_EQ(after - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
-  // The counter itself works: an operator new is seen, and outside ASan
-  // builds (where malloc is interposed) an Eigen temporary too.
+  // The counter itself works: an operator new is seen, and where malloc is
+  // counted (outside ASan) an Eigen temporary too.
   auto owned = std::make_unique<double[]>(1000);
-  EXPECT_GT(g_allocations.load(), after);
+  EXPECT_GT(concord::testing::AllocationCount(), after);
   EXPECT_EQ(owned[999], 0.0);
-#if !defined(__SANITIZE_ADDRESS__)
-  const long before_eigen = g_allocations.load();
+#if defined(CONCORD_TEST_COUNTS_MALLOC)
+  const long before_eigen = concord::testing::AllocationCount();
   Eigen::VectorXd tmp = Eigen::VectorXd::Zero(1000);
-  EXPECT_GT(g_allocations.load(), before_eigen);
+  EXPECT_GT(concord::testing::AllocationCount(), before_eigen);
   EXPECT_EQ(tmp.size(), 1000);
 #endif
 }

@@ -11,31 +11,7 @@
 #include <vector>
 
 #include "concord/models/adaptive_integrator.h"
-
-// ---- allocation counter (see rbf_network_test.cc) -------------------------
-namespace {
-std::atomic<long> g_allocations{0};
-}
-#if !defined(__SANITIZE_ADDRESS__)
-extern "C" void* __libc_malloc(std::size_t size);
-extern "C" void* malloc(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-#endif
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "support/allocation_counter.h"
 
 namespace concord::online {
 namespace {
@@ -337,13 +313,13 @@ TEST(RbfnnFaultTolerantController, StepDoesNotAllocate) {
   in.neighbours = nb;
   in.leader_weight = 1.0;
   in.leader = &yr;
-  const long before = g_allocations.load();
+  const long before = concord::testing::AllocationCount();
   Status st = Status::kSolved;
   for (int k = 0; k < 100; ++k) {
     st = ctl.Step(in, u);
     ctl.ComputeMessage(x, m0);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(concord::testing::AllocationCount() - before, 0);
   EXPECT_EQ(st, Status::kSolved);
 }
 

@@ -3,8 +3,13 @@
 // online code (STYLE: a controller's step never allocates). Linking a test
 // that calls AllocationCount() replaces the global operator new/delete of
 // that test executable with counting versions and, outside AddressSanitizer
-// builds (which own malloc), interposes malloc as well so that Eigen's
+// builds (which own malloc), interposes malloc and realloc as well so that Eigen's
 // allocator (std::malloc) is counted too.
+
+#if !defined(__SANITIZE_ADDRESS__)
+// Defined when malloc and realloc are counted as well.
+#define CONCORD_TEST_COUNTS_MALLOC 1
+#endif
 
 namespace concord::testing {
 
