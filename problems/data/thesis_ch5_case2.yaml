@@ -67,3 +67,8 @@ controller:
   # Simulation only (not the law): Rosenbrock 4, tolerance 1e-5 (the defaults; see
   # problems/src/chapter5_simulator.cc for why an implicit method and this tolerance).
   integrator: {method: rosenbrock4, tolerance: 1.0e-5}
+
+# CHOICE: `concord reproduce` runs only the first second of case 2 (about 40 s of
+# CPU; the full 30 s costs about 15 min, see issue 9); `concord simulate` runs the
+# whole horizon.
+output: {reproduce_horizon_s: 1.0}

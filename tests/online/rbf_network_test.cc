@@ -124,17 +124,11 @@ TEST(RbfNetwork, EvaluationDoesNotAllocate) {
   const long after = concord::testing::AllocationCount();
   EXPECT_EQ(after - before, 0);
   EXPECT_TRUE(std::isfinite(sink));
-  // The counter itself works: an operator new is seen, and where malloc is
-  // counted (outside ASan) an Eigen temporary too.
+  // The counter itself works: an operator new is seen (the malloc side is
+  // checked in ismc_scaled_consensus_controller_test.cc).
   auto owned = std::make_unique<double[]>(1000);
   EXPECT_GT(concord::testing::AllocationCount(), after);
   EXPECT_EQ(owned[999], 0.0);
-#if defined(CONCORD_TEST_COUNTS_MALLOC)
-  const long before_eigen = concord::testing::AllocationCount();
-  Eigen::VectorXd tmp = Eigen::VectorXd::Zero(1000);
-  EXPECT_GT(concord::testing::AllocationCount(), before_eigen);
-  EXPECT_EQ(tmp.size(), 1000);
-#endif
 }
 
 TEST(RbfNetwork, RejectsBadOptionsWithTheField) {
