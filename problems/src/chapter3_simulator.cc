@@ -35,6 +35,7 @@
 #include "concord/online/adaptive_backstepping_network.h"
 #include "concord/problems/input_error.h"
 #include "concord/problems/progress_reporter.h"
+#include "concord/problems/results_writer.h"
 #include "concord/problems/scenario_registry.h"
 #include "concord/problems/svg_plot.h"
 
@@ -383,16 +384,7 @@ nlohmann::json RunAndWrite(const Problem& p, const std::filesystem::path& dir, c
   return summary;
 }
 
-std::string Fmt(const nlohmann::json& v) {
-  if (v.is_null()) return "—";
-  if (v.is_number_float()) {
-    std::ostringstream o;
-    o << std::setprecision(4) << v.get<double>();
-    return o.str();
-  }
-  if (v.is_string()) return v.get<std::string>();
-  return v.dump();
-}
+std::string Fmt(const nlohmann::json& v) { return BriefValueText(v); }
 
 std::string TextSummary(const nlohmann::json& j) {
   std::ostringstream o;

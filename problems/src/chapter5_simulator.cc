@@ -486,16 +486,7 @@ nlohmann::json Summary(const Problem& p, const Ch5Run& run, const std::vector<do
   return j;
 }
 
-std::string Fmt(const nlohmann::json& v) {
-  if (v.is_null()) return "—";
-  if (v.is_number_float()) {
-    std::ostringstream o;
-    o << std::setprecision(4) << v.get<double>();
-    return o.str();
-  }
-  if (v.is_string()) return v.get<std::string>();
-  return v.dump();
-}
+std::string Fmt(const nlohmann::json& v) { return BriefValueText(v); }
 
 std::string TextSummary(const nlohmann::json& j) {
   std::ostringstream o;

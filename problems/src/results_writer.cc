@@ -49,6 +49,17 @@ std::string HtmlEscape(const std::string& text) {
   return out;
 }
 
+std::string BriefValueText(const nlohmann::json& v) {
+  if (v.is_null()) return "—";
+  if (v.is_number_float()) {
+    std::ostringstream o;
+    o << std::setprecision(4) << v.get<double>();
+    return o.str();
+  }
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
 namespace {
 
 std::string ValueText(const nlohmann::json& v) {

@@ -14,6 +14,7 @@
 // to keep the test short; the shipped file uses 60.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
@@ -89,7 +90,9 @@ double BoundFromDisturbance(const Eigen::MatrixXd& K) {
 class Chapter2Scenario : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::temp_directory_path() / "concord_ch2_scenario_test");
+    // One folder per process: ctest runs every test of this suite as its own
+    // process, in parallel, and each runs this set-up.
+    dir_ = new fs::path(fs::temp_directory_path() / ("concord_ch2_scenario_test_" + std::to_string(::getpid())));
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
     const std::string args = "design " + testing::SourcePath("problems/data/thesis_ch2.yaml") +

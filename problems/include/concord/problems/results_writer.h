@@ -54,6 +54,10 @@ class ResultsWriter {
 
 // HTML-escapes text.
 std::string HtmlEscape(const std::string& text);
+
+// A JSON value for one-line text summaries: null as "—", floating-point
+// numbers to 4 significant digits, strings unquoted, anything else as JSON.
+std::string BriefValueText(const nlohmann::json& v);
 // A flat name → value table of a JSON object (nested objects as dotted
 // names, arrays of ≤ 12 scalars inline, longer arrays summarised).
 std::string JsonToHtmlTable(const nlohmann::json& object);
