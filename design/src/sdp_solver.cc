@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
+#include "internal/dual_projection.h"
 #include "internal/ipopt_barrier.h"
 #include "internal/sdp_barrier.h"
 
@@ -19,14 +21,6 @@ using internal::IpoptCentring;
 using internal::SdpBarrier;
 using Blocks = std::vector<Eigen::MatrixXd>;
 using Clock = std::chrono::steady_clock;
-
-bool BlocksPsd(const Blocks& X) {
-  for (const Eigen::MatrixXd& B : X) {
-    Eigen::LLT<Eigen::MatrixXd> llt(B);
-    if (llt.info() != Eigen::Success) return false;
-  }
-  return true;
-}
 
 // Phase-I problem: variables (y, t), minimise t s.t. Σ y_i F_i + t I − F_0 ⪰ 0
 // and t + τ ≥ 0 (an extra 1×1 diagonal block: keeps Ipopt's first steps from
@@ -50,29 +44,6 @@ SdpProblem PhaseOneProblem(const SdpProblem& p, double tau) {
   return q;
 }
 
-// Cholesky of D H D with D = diag(H)^(-1/2) (Jacobi scaling: the barrier
-// Hessian is badly scaled near the boundary), with a tiny shift if needed.
-class ScaledCholesky {
- public:
-  explicit ScaledCholesky(const Eigen::MatrixXd& H) {
-    const Eigen::Index m = H.rows();
-    d_ = H.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
-    Eigen::MatrixXd S = d_.asDiagonal() * H * d_.asDiagonal();
-    llt_.compute(S);
-    if (llt_.info() != Eigen::Success) llt_.compute(S + 1e-13 * Eigen::MatrixXd::Identity(m, m));
-    ok_ = llt_.info() == Eigen::Success && d_.allFinite();
-  }
-  bool ok() const { return ok_; }
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
-    return d_.asDiagonal() * llt_.solve((d_.asDiagonal() * b).eval());
-  }
-
- private:
-  Eigen::VectorXd d_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
-  bool ok_ = false;
-};
-
 enum class Exit { kTarget, kFeasibleFound, kPrimalInfeasible, kUnbounded, kIterationLimit, kFailure };
 
 struct Run {
@@ -87,6 +58,7 @@ struct Run {
   Eigen::VectorXd best_y;
   Blocks best_X;
   bool trace_ = std::getenv("CONCORD_SDP_TRACE") != nullptr;
+  std::unique_ptr<internal::DualProjection> proj;  // built on first use (phase II)
 
   bool OutOfTime() const { return std::chrono::duration<double>(Clock::now() - start).count() > opt.time_limit_s; }
 
@@ -96,13 +68,20 @@ struct Run {
     const int m = p.num_variables();
     const double cscale = 1.0 + p.c.lpNorm<Eigen::Infinity>();
     const double c1 = 1.0 + p.c.lpNorm<1>();
-    std::function<bool(const Eigen::VectorXd&)> stop;
-    if (phase1) stop = [m](const Eigen::VectorXd& v) { return v(m - 1) < 0.0; };
-    double tol_factor = 1.0;
+    double theta = opt.centring_decrement;
+    bool centred = false, feasible_found = false;
+    Eigen::VectorXd step;
+    // Ends a centring at the first Ipopt iterate with Newton decrement ≤ θ
+    // (phase I: also at the first iterate with t < 0).
+    const std::function<bool(const Eigen::VectorXd&)> stop = [&](const Eigen::VectorXd& v) {
+      if (phase1 && v(m - 1) < 0.0) return feasible_found = true;
+      double dec = 0.0;
+      if (!bar.SetPoint(v) || !bar.NewtonStep(step, dec)) return false;
+      return centred = dec <= theta;
+    };
     int retries = 0;
     int failures = 0;
-    Eigen::VectorXd g(m), a(m);
-    Eigen::MatrixXd H;
+    Eigen::VectorXd dN(m);
     for (;;) {
       if (res.outer_iterations >= opt.max_outer_iterations) {
         why = "outer iteration limit";
@@ -118,63 +97,107 @@ struct Run {
       }
       ++res.outer_iterations;
       bar.set_mu(mu);
-      const double tol = std::max(1e-14 * cscale, opt.centring_tolerance * cscale * tol_factor);
+      // Ipopt's own test (on ‖∇f_μ/μ‖_∞) only as a backstop: the decrement test ends a centring.
+      const double tol = 1e-12 * (1.0 + cscale / mu);
       const int budget = std::max(1, std::min(opt.max_centring_iterations, opt.max_newton_iterations - res.iterations));
+      centred = feasible_found = false;
       internal::CentringResult cr = ipopt.Centre(bar, y, tol, budget, stop);
       res.iterations += cr.iterations;
       if (phase1) res.phase1_iterations += cr.iterations;
       res.ipopt_status = cr.ipopt_status;
       res.ipopt_status_name = cr.ipopt_status_name;
-      if (cr.stopped_by_user) return Exit::kFeasibleFound;
-      failures = cr.converged ? 0 : failures + 1;
-      if (failures >= 3) {
-        why = "Ipopt centring failed three times in a row (" + cr.ipopt_status_name + ")";
-        return Exit::kFailure;
-      }
+      if (feasible_found) return Exit::kFeasibleFound;
       if (!bar.SetPoint(y)) {
         why = "lost strict feasibility";
         return Exit::kFailure;
       }
-      // Newton step for f_μ at y, corrected dual estimate.
-      bar.Gradient(g);
-      bar.Hessian(H);
-      ScaledCholesky llt(H);
-      if (!llt.ok()) {
+      // Newton step for f_μ at y (cached from the last decrement test), corrected dual estimate.
+      double decrement = 0.0;
+      if (!bar.NewtonStep(dN, decrement)) {
         why = "Hessian not positive definite";
         return Exit::kFailure;
       }
-      const Eigen::VectorXd dN = -llt.solve(g);
+      failures = decrement <= theta ? 0 : failures + 1;
+      if (failures >= 3) {
+        why = "Ipopt centring failed three times in a row (" + cr.ipopt_status_name + ")";
+        return Exit::kFailure;
+      }
+      if (failures > 0 && decrement >= 1.0) {
+        // Far from the centre after a whole Ipopt run (μ too small for the
+        // start, e.g. gpp100 from y = 0): centre again at a larger μ.
+        mu *= 10.0;
+        continue;
+      }
       Blocks W = bar.InverseBlocks();
       Blocks WDW = bar.WDW(dN);
       Blocks XN(W.size());
-      for (size_t b = 0; b < W.size(); ++b) XN[b] = mu * (W[b] - WDW[b]);
+      // Symmetrised: W D W is not exactly symmetric in floating point, and
+      // near the end its asymmetry is far above the cone tolerance.
+      for (size_t b = 0; b < W.size(); ++b) {
+        XN[b] = mu * (W[b] - WDW[b]);
+        XN[b] = 0.5 * (XN[b] + XN[b].transpose()).eval();
+      }
       // Iterative refinement on the true residual r_i = F_i•X − c_i (the
       // corrected X is linear in the step: F_i•(μ W D(δ) W) = (Hδ)_i).
       if (!phase1 && dN.allFinite()) {
         Eigen::VectorXd r(m);
         for (int i = 1; i <= m; ++i) r(i - 1) = p.InnerProduct(i, XN) - p.c(i - 1);
-        for (int pass = 0; pass < 2; ++pass) {
-          const Eigen::VectorXd delta = llt.solve(r);
+        for (int pass = 0; pass < 6; ++pass) {
+          const Eigen::VectorXd delta = bar.SolveHessian(r);
           if (!delta.allFinite()) break;
           const Blocks C = bar.WDW(delta);
           Blocks trial(XN.size());
-          for (size_t b = 0; b < XN.size(); ++b) trial[b] = XN[b] - mu * C[b];
+          for (size_t b = 0; b < XN.size(); ++b) {
+            trial[b] = XN[b] - mu * C[b];
+            trial[b] = 0.5 * (trial[b] + trial[b].transpose()).eval();
+          }
           Eigen::VectorXd r2(m);
           for (int i = 1; i <= m; ++i) r2(i - 1) = p.InnerProduct(i, trial) - p.c(i - 1);
-          if (!(r2.norm() < 0.5 * r.norm())) break;
+          if (!(r2.norm() < r.norm())) break;
           XN = std::move(trial);
           r = r2;
         }
       }
-      x_corrected = dN.allFinite() && BlocksPsd(XN);
+      // PSD by eigenvalues (to a tenth of the cone tolerance): a Cholesky
+      // test fails on PSD matrices whose spread of eigenvalues nears 1/ε.
+      x_corrected = dN.allFinite() && MinEigenvalue(XN) >= -0.1 * opt.cone_tolerance;
+      if (trace_ && !phase1) {
+        const Blocks Zd = bar.FBlocks();
+        double xz = 0.0;
+        for (size_t b = 0; b < Zd.size(); ++b) xz += (XN[b].array() * Zd[b].array()).sum();
+        Eigen::VectorXd rr(m);
+        for (int i = 1; i <= m; ++i) rr(i - 1) = p.InnerProduct(i, XN) - p.c(i - 1);
+        std::fprintf(stderr, "[sdp]   XN: |r| %.2e y.r %.2e XZ %.2e lmin %.2e |y| %.2e |dN| %.2e\n", rr.norm(),
+                     y.dot(rr), xz, MinEigenvalue(XN), y.norm(), dN.norm());
+      }
+      // Late on the path: least-squares projection onto F_i•X = c_i, kept
+      // when X stays PSD to well within the cone tolerance.
+      if (!phase1 && dN.allFinite() && mu * bar.degree() <= 1e-4 * (1.0 + std::abs(p.c.dot(y)))) {
+        if (!proj) proj = std::make_unique<internal::DualProjection>(p);
+        Blocks XP = XN;
+        if (proj->Project(XP) && MinEigenvalue(XP) >= -0.1 * opt.cone_tolerance) {
+          XN = std::move(XP);
+          x_corrected = true;
+        }
+      }
       if (x_corrected) {
         X = std::move(XN);
       } else {
         for (auto& B : W) B *= mu;
         X = std::move(W);
       }
-      // Trace bound active?
-      if (std::isfinite(bar.trace_bound()) && bar.slack_trace() < 0.1 * bar.trace_bound()) {
+      // Trace bound active? In phase II it only matters when its multiplier
+      // μ/s spoils dual feasibility (F_i•X = c_i − μ trF_i/s at the centre):
+      // a bound active along a zero-cost direction (gpp100, qap5) is kept,
+      // since growing it only worsens the conditioning of F(y).
+      const bool bound_active = std::isfinite(bar.trace_bound()) && bar.slack_trace() < 0.1 * bar.trace_bound();
+      // It is judged once the path is otherwise done (μ·n below the gap target).
+      const bool path_done = mu * bar.degree() <= opt.target_gap * (1.0 + std::abs(p.c.dot(y)));
+      // A bound that binds (s → 0 with μ, control4) is grown at once.
+      const bool bound_matters =
+          phase1 || bar.slack_trace() < 1e-3 * bar.trace_bound() ||
+          (path_done && mu * bar.trace_F().norm() / bar.slack_trace() > 0.1 * opt.target_feasibility * c1);
+      if (bound_active && bound_matters) {
         if (bar.trace_bound() < opt.trace_bound_max_factor * trace_base) {
           bar.set_trace_bound(bar.trace_bound() * opt.trace_bound_growth);
           continue;  // re-centre at the same μ
@@ -188,9 +211,9 @@ struct Run {
       const double dobj = p.InnerProduct(0, X);
       if (trace_) {
         std::fprintf(stderr,
-                     "[sdp] ph%d it %3d mu %.3e ipopt %2d %-22s corr %d pobj %.10e dobj %.10e tol %.1e R %.1e s %.1e\n",
+                     "[sdp] ph%d it %3d mu %.3e ipopt %2d %-22s corr %d pobj %.10e dobj %.10e dec %.2e R %.1e s %.1e\n",
                      phase1 ? 1 : 2, res.outer_iterations, mu, cr.iterations, cr.ipopt_status_name.c_str(),
-                     x_corrected ? 1 : 0, pobj, dobj, tol, bar.trace_bound(), bar.slack_trace());
+                     x_corrected ? 1 : 0, pobj, dobj, decrement, bar.trace_bound(), bar.slack_trace());
       }
       if (phase1) {
         // Certificate of primal infeasibility: X ⪰ 0, F_i•X ≈ 0, F_0•X > 0.
@@ -211,7 +234,22 @@ struct Run {
         {
           const DimacsErrors d = ComputeDimacsErrors(p, y, Z, X);
           const double score = std::max({d.err[0], std::abs(d.err[4]), std::abs(d.err[5]), d.err[2]});
-          if (!(score >= best_score)) best_score = score, best_y = y, best_X = X;
+          // Only points whose F(y) is PD by its eigenvalues (a Cholesky
+          // factor can exist for a matrix indefinite at rounding level).
+          // The margin bounds the rounding in forming F(y) from the data:
+          // ε·‖Σ|y_i||F_i| + |F_0|‖_F (entrywise absolute values).
+          Blocks E(Z.size());
+          for (size_t b = 0; b < Z.size(); ++b) E[b] = Eigen::MatrixXd::Zero(Z[b].rows(), Z[b].cols());
+          for (int i = 0; i <= m; ++i) {
+            const double w = i == 0 ? 1.0 : std::abs(y(i - 1));
+            for (const SdpEntry& e : p.F[i].entries) E[e.block](e.row, e.col) += w * std::abs(e.value);
+          }
+          double zscale = 0.0;
+          for (const auto& B : E) zscale += 2.0 * B.squaredNorm();
+          zscale = std::sqrt(zscale);
+          if (!(score >= best_score) && MinEigenvalue(Z) > 2.2e-16 * zscale) {
+            best_score = score, best_y = y, best_X = X;
+          }
         }
         double xz = 0.0;
         for (size_t b = 0; b < Z.size(); ++b) xz += (X[b].array() * Z[b].array()).sum();
@@ -225,7 +263,7 @@ struct Run {
             why = "dual feasibility not reached";
             return Exit::kFailure;
           }
-          tol_factor *= 1e-3;
+          theta *= 0.1;
           continue;
         }
       }
@@ -234,12 +272,12 @@ struct Run {
         return Exit::kFailure;
       }
       // Predictor along the central-path tangent from y + Δ.
+      const Eigen::VectorXd dc = -bar.SolveHessian(p.c);  // H at y
       Eigen::VectorXd yc = y + dN;
       if (!dN.allFinite() || !bar.SetPoint(yc)) {
         yc = y;
         bar.SetPoint(yc);
       }
-      const Eigen::VectorXd dc = -llt.solve(p.c);
       const double amax = bar.MaxStep(dc, 1.0);
       double beta = std::min(1.0 - opt.min_mu_ratio, opt.step_fraction * amax);
       if (beta < 1.0 - opt.max_mu_ratio) {
@@ -255,7 +293,6 @@ struct Run {
         }
       }
       mu *= (1.0 - beta);
-      if (!x_corrected && tol_factor > 1e-6) tol_factor *= 0.1;
       bar.SetPoint(y);
     }
   }
@@ -285,7 +322,10 @@ void SdpSolverOptions::Validate() const {
   positive(optimal_tolerance, "optimal_tolerance");
   positive(cone_tolerance, "cone_tolerance");
   positive(inaccurate_tolerance, "inaccurate_tolerance");
-  positive(centring_tolerance, "centring_tolerance");
+  if (!(centring_decrement > 0.0 && centring_decrement < 1.0)) {
+    throw std::invalid_argument("SdpSolverOptions.centring_decrement = " + std::to_string(centring_decrement) +
+                                ": expects a value in (0, 1)");
+  }
   positive(trace_bound_factor, "trace_bound_factor");
   positive(infeasibility_tolerance, "infeasibility_tolerance");
   positive(time_limit_s, "time_limit_s");
@@ -374,7 +414,18 @@ namespace {
 
 SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& options, bool check_unbounded) {
   SdpResult res;
-  Run run{options, Clock::now(), res, IpoptCentring{}, {}, false, {}, std::numeric_limits<double>::infinity(), {}, {}};
+  Run run{options,
+          Clock::now(),
+          res,
+          IpoptCentring{},
+          {},
+          false,
+          {},
+          std::numeric_limits<double>::infinity(),
+          {},
+          {},
+          std::getenv("CONCORD_SDP_TRACE") != nullptr,
+          nullptr};
   const int m = problem.num_variables();
   auto finish = [&]() {
     res.solve_time_s = std::chrono::duration<double>(Clock::now() - run.start).count();

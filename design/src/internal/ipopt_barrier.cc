@@ -19,7 +19,15 @@ using Ipopt::Number;
 class BarrierTnlp : public Ipopt::TNLP {
  public:
   BarrierTnlp(SdpBarrier& barrier, Eigen::VectorXd& y, const std::function<bool(const Eigen::VectorXd&)>& stop)
-      : barrier_(barrier), y_(y), stop_(stop), g_(barrier.num_variables()) {}
+      : barrier_(barrier), y_(&y), stop_(&stop), g_(barrier.num_variables()) {}
+  // Next centring of the same barrier (Ipopt's ReOptimizeTNLP keeps its
+  // algorithm objects and MUMPS' analysis of the dense Hessian pattern).
+  void Reset(Eigen::VectorXd& y, const std::function<bool(const Eigen::VectorXd&)>& stop) {
+    y_ = &y;
+    stop_ = &stop;
+    stopped_ = false;
+  }
+  SdpBarrier& barrier() const { return barrier_; }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& index_style) override {
     n = barrier_.num_variables();
@@ -35,31 +43,32 @@ class BarrierTnlp : public Ipopt::TNLP {
   }
   bool get_starting_point(Index n, bool init_x, Number* x, bool, Number*, Number*, Index, bool, Number*) override {
     if (init_x) {
-      for (Index i = 0; i < n; ++i) x[i] = y_(i);
+      for (Index i = 0; i < n; ++i) x[i] = (*y_)(i);
     }
     return true;
   }
-  bool Set(const Number* x, bool new_x) {
-    if (new_x || !have_point_) {
-      have_point_ = true;
-      ok_ = barrier_.SetPoint(Eigen::Map<const Eigen::VectorXd>(x, barrier_.num_variables()));
-    }
-    return ok_;
+  // The barrier caches its point: asking for the point it holds is free.
+  bool Set(const Number* x) {
+    return barrier_.SetPoint(Eigen::Map<const Eigen::VectorXd>(x, barrier_.num_variables()));
   }
-  bool eval_f(Index, const Number* x, bool new_x, Number& obj_value) override {
-    if (!Set(x, new_x)) return false;  // outside the cone: Ipopt cuts the step back
-    obj_value = barrier_.Value();
+  // Ipopt sees f_μ / μ (gradient and Hessian likewise): the Newton steps are
+  // the same, and its line search and step tests work on numbers of order 1
+  // instead of order μ.
+  bool eval_f(Index, const Number* x, bool, Number& obj_value) override {
+    if (!Set(x)) return false;  // outside the cone: Ipopt cuts the step back
+    obj_value = barrier_.Value() / barrier_.mu();
     return std::isfinite(obj_value);
   }
-  bool eval_grad_f(Index n, const Number* x, bool new_x, Number* grad_f) override {
-    if (!Set(x, new_x)) return false;
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
+    if (!Set(x)) return false;
     barrier_.Gradient(g_);
-    for (Index i = 0; i < n; ++i) grad_f[i] = g_(i);
+    const double inv_mu = 1.0 / barrier_.mu();
+    for (Index i = 0; i < n; ++i) grad_f[i] = inv_mu * g_(i);
     return g_.allFinite();
   }
   bool eval_g(Index, const Number*, bool, Index, Number*) override { return true; }
   bool eval_jac_g(Index, const Number*, bool, Index, Index, Index*, Index*, Number*) override { return true; }
-  bool eval_h(Index n, const Number* x, bool new_x, Number obj_factor, Index, const Number*, bool, Index, Index* iRow,
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index, const Number*, bool, Index, Index* iRow,
               Index* jCol, Number* values) override {
     if (values == nullptr) {
       Index k = 0;
@@ -68,18 +77,19 @@ class BarrierTnlp : public Ipopt::TNLP {
       }
       return true;
     }
-    if (!Set(x, new_x)) return false;
-    barrier_.Hessian(H_);
+    if (!Set(x)) return false;
+    const Eigen::MatrixXd& H = barrier_.CachedHessian();
+    const double f = obj_factor / barrier_.mu();
     Index k = 0;
     for (Index i = 0; i < n; ++i) {
-      for (Index j = 0; j <= i; ++j) values[k++] = obj_factor * H_(i, j);
+      for (Index j = 0; j <= i; ++j) values[k++] = f * H(i, j);
     }
-    return H_.allFinite();
+    return H.allFinite();
   }
   bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number, Number, Number,
                              Number, Index, const Ipopt::IpoptData* ip_data,
                              Ipopt::IpoptCalculatedQuantities*) override {
-    if (!stop_) return true;
+    if (!*stop_) return true;
     // The current iterate: take it from Ipopt's data (accepted point).
     const Ipopt::DenseVector* dx = dynamic_cast<const Ipopt::DenseVector*>(Ipopt::GetRawPtr(ip_data->curr()->x()));
     if (dx == nullptr) return true;
@@ -90,9 +100,9 @@ class BarrierTnlp : public Ipopt::TNLP {
       const Number* v = dx->Values();
       for (Index i = 0; i < cur.size(); ++i) cur(i) = v[i];
     }
-    if (stop_(cur)) {
+    if ((*stop_)(cur)) {
       stopped_ = true;
-      y_ = cur;
+      *y_ = cur;
       return false;
     }
     return true;
@@ -104,19 +114,15 @@ class BarrierTnlp : public Ipopt::TNLP {
     Eigen::Map<const Eigen::VectorXd> xv(x, n);
     // Keep only a strictly feasible final point.
     SdpBarrier& b = barrier_;
-    if (xv.allFinite() && b.SetPoint(xv)) y_ = xv;
-    have_point_ = false;
+    if (xv.allFinite() && b.SetPoint(xv)) *y_ = xv;
   }
   bool stopped() const { return stopped_; }
 
  private:
   SdpBarrier& barrier_;
-  Eigen::VectorXd& y_;
-  const std::function<bool(const Eigen::VectorXd&)>& stop_;
+  Eigen::VectorXd* y_;
+  const std::function<bool(const Eigen::VectorXd&)>* stop_;
   Eigen::VectorXd g_;
-  Eigen::MatrixXd H_;
-  bool have_point_ = false;
-  bool ok_ = false;
   bool stopped_ = false;
 };
 
@@ -124,6 +130,7 @@ class BarrierTnlp : public Ipopt::TNLP {
 
 struct IpoptCentring::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<BarrierTnlp> nlp;  // the last problem given to Ipopt
 };
 
 IpoptCentring::IpoptCentring() : impl_(std::make_unique<Impl>()) {
@@ -149,8 +156,15 @@ CentringResult IpoptCentring::Centre(SdpBarrier& barrier, Eigen::VectorXd& y, do
   o.SetNumericValue("tol", tol);
   o.SetNumericValue("dual_inf_tol", tol);
   o.SetIntegerValue("max_iter", max_iter);
-  Ipopt::SmartPtr<BarrierTnlp> nlp = new BarrierTnlp(barrier, y, stop);
-  const Ipopt::ApplicationReturnStatus st = impl_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  Ipopt::ApplicationReturnStatus st;
+  if (Ipopt::IsValid(impl_->nlp) && &impl_->nlp->barrier() == &barrier) {
+    impl_->nlp->Reset(y, stop);
+    st = impl_->app->ReOptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(impl_->nlp)));
+  } else {
+    impl_->nlp = new BarrierTnlp(barrier, y, stop);
+    st = impl_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(impl_->nlp)));
+  }
+  BarrierTnlp* nlp = GetRawPtr(impl_->nlp);
   r.ipopt_status = static_cast<int>(st);
   Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = impl_->app->Statistics();
   if (Ipopt::IsValid(stats)) r.iterations = stats->IterationCount();

@@ -60,8 +60,9 @@ SdpBarrier::SdpBarrier(const SdpProblem& problem) {
 }
 
 bool SdpBarrier::SetPoint(const Eigen::Ref<const Eigen::VectorXd>& y) {
+  if (valid_ && y_.size() == y.size() && y_ == y) return true;  // same point: keep the caches
   y_ = y;
-  valid_ = false;
+  valid_ = hessian_ready_ = factor_ready_ = false;
   if (!y.allFinite()) return false;
   s_ = std::numeric_limits<double>::infinity();
   if (std::isfinite(R_)) {
@@ -206,6 +207,38 @@ void SdpBarrier::Hessian(Eigen::MatrixXd& H) const {
   }
   H *= mu_;
   if (std::isfinite(R_)) H.noalias() += (mu_ / (s_ * s_)) * trF_ * trF_.transpose();
+}
+
+const Eigen::MatrixXd& SdpBarrier::CachedHessian() {
+  if (!hessian_ready_) {
+    Hessian(H_);
+    hessian_ready_ = true;
+  }
+  return H_;
+}
+
+bool SdpBarrier::NewtonStep(Eigen::VectorXd& step, double& decrement) {
+  const Eigen::MatrixXd& H = CachedHessian();
+  if (!factor_ready_) {
+    factor_ready_ = true;
+    // Jacobi scaling first: the barrier Hessian is badly scaled near the boundary.
+    hd_ = H.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+    const Eigen::MatrixXd S = hd_.asDiagonal() * H * hd_.asDiagonal();
+    hllt_.compute(S);
+    if (hllt_.info() != Eigen::Success) hllt_.compute(S + 1e-13 * Eigen::MatrixXd::Identity(m_, m_));
+    factor_ok_ = hllt_.info() == Eigen::Success && hd_.allFinite();
+  }
+  if (!factor_ok_) return false;
+  Eigen::VectorXd g(m_);
+  Gradient(g);
+  step = -SolveHessian(g);
+  decrement = std::sqrt(std::max(0.0, -g.dot(step)) / mu_);
+  return step.allFinite();
+}
+
+Eigen::VectorXd SdpBarrier::SolveHessian(const Eigen::VectorXd& b) const {
+  const Eigen::VectorXd sb = hd_.asDiagonal() * b;
+  return hd_.asDiagonal() * hllt_.solve(sb);
 }
 
 std::vector<Eigen::MatrixXd> SdpBarrier::FBlocks() const {

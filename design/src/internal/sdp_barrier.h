@@ -28,10 +28,16 @@ class SdpBarrier {
 
   int num_variables() const { return m_; }
   const Eigen::VectorXd& c() const { return c_; }
-  void set_mu(double mu) { mu_ = mu; }
+  void set_mu(double mu) {
+    if (mu != mu_) hessian_ready_ = factor_ready_ = false;
+    mu_ = mu;
+  }
   double mu() const { return mu_; }
   // R of the trace bound; infinity disables it.
-  void set_trace_bound(double R) { R_ = R; }
+  void set_trace_bound(double R) {
+    R_ = R;
+    valid_ = hessian_ready_ = factor_ready_ = false;
+  }
   double trace_bound() const { return R_; }
   // Σ |n_b| (the barrier's "degree" without the trace bound).
   int degree() const { return degree_; }
@@ -49,6 +55,16 @@ class SdpBarrier {
   void BarrierGradient(Eigen::Ref<Eigen::VectorXd> a) const;
   // Full symmetric ∇²f_μ (m×m).
   void Hessian(Eigen::MatrixXd& H) const;
+  // ∇²f_μ at the current point, assembled once per point (and per μ).
+  const Eigen::MatrixXd& CachedHessian();
+  // Newton step Δ = −H⁻¹∇f_μ at the current point (H factored once per
+  // point, Jacobi-scaled Cholesky) and the Newton decrement
+  // δ = sqrt(Δᵀ H Δ / μ), the centring measure in the local norm: δ < 1
+  // makes the corrected dual estimate μ(W − W (Σ Δ_i F_i) W) positive
+  // definite. Returns false when H is not positive definite.
+  bool NewtonStep(Eigen::VectorXd& step, double& decrement);
+  // H⁻¹ b with the factor of the last NewtonStep (same point).
+  Eigen::VectorXd SolveHessian(const Eigen::VectorXd& b) const;
   double slack_trace() const { return s_; }                // s(y)
   const Eigen::VectorXd& trace_F() const { return trF_; }  // tr F_i, i = 1..m
 
@@ -95,6 +111,13 @@ class SdpBarrier {
   Eigen::VectorXd y_;
   double s_ = 0.0;
   bool valid_ = false;
+  // Caches at the current point.
+  Eigen::MatrixXd H_;
+  bool hessian_ready_ = false;
+  Eigen::VectorXd hd_;  // Jacobi scaling diag(H)^(-1/2)
+  Eigen::LLT<Eigen::MatrixXd> hllt_;
+  bool factor_ready_ = false;
+  bool factor_ok_ = false;
 };
 
 }  // namespace concord::design::internal

@@ -70,9 +70,10 @@ struct SdpSolverOptions {
   double min_mu_ratio = 0.01;
   // Largest ratio μ_new / μ (used when the predictor step is short).
   double max_mu_ratio = 0.5;
-  // Ipopt centring tolerance on ‖∇f_μ‖_∞ (absolute, Ipopt option `tol`):
-  // centring_tolerance · (1 + ‖c‖_∞).
-  double centring_tolerance = 1e-3;
+  // A centring ends at the first Ipopt iterate whose Newton decrement
+  // δ = sqrt(ΔᵀHΔ/μ) (Δ = −H⁻¹∇f_μ) is ≤ this; δ < 1 keeps the corrected dual
+  // estimate positive definite.
+  double centring_decrement = 0.5;
   // Ipopt iterations per centring.
   int max_centring_iterations = 60;
   // Barrier updates (outer iterations), over both phases.
