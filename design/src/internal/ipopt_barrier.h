@@ -28,9 +28,11 @@ class IpoptCentring {
   IpoptCentring(const IpoptCentring&) = delete;
   IpoptCentring& operator=(const IpoptCentring&) = delete;
 
-  // Minimises f_μ from the strictly feasible y (in/out) until Ipopt's
-  // unscaled dual infeasibility ‖∇f_μ‖_∞ ≤ tol or max_iter iterations.
-  // `stop`, when set, is called at every accepted iterate; returning true
+  // Minimises f_μ/μ from the strictly feasible y (in/out) until Ipopt's
+  // dual infeasibility ‖∇f_μ/μ‖_∞ ≤ tol, `stop` fires, or max_iter
+  // iterations. Successive calls on the same barrier re-optimise the same
+  // Ipopt problem (ReOptimizeTNLP).
+  // `stop`, when set, is called at every accepted iterate (and the start); returning true
   // stops Ipopt there (y is that iterate).
   CentringResult Centre(SdpBarrier& barrier, Eigen::VectorXd& y, double tol, int max_iter,
                         const std::function<bool(const Eigen::VectorXd&)>& stop = {});

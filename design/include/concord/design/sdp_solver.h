@@ -9,24 +9,35 @@
 //  * Centring. For a barrier parameter μ > 0, Ipopt minimises
 //      f_μ(y) = cᵀy − μ log det F(y) − μ log(R − tr F(y))
 //    (unconstrained NLP, exact gradient c_i − μ F_i•F⁻¹ + μ tr F_i / s and
-//    Hessian μ tr(F⁻¹F_iF⁻¹F_j) + μ trF_i trF_j / s², s = R − tr F(y)). A
+//    Hessian μ tr(F⁻¹F_iF⁻¹F_j) + μ trF_i trF_j / s², s = R − tr F(y); Ipopt
+//    is given f_μ/μ so that its line search works on numbers of order 1). A
 //    trial point outside the cone (Cholesky of a block fails) makes eval_f /
-//    eval_grad_f return false, so Ipopt cuts the step back. The trace bound
-//    R keeps f_μ bounded below when the primal feasible set is unbounded in
-//    directions of zero cost (e.g. gpp100, where every feasible X is
-//    singular); R = trace_bound_factor · max(1, tr F(y₀)), enlarged by
-//    trace_bound_growth whenever the bound gets active (s < 0.1 R).
-//  * Dual estimate. At the point y returned by Ipopt the solver computes the
-//    Newton step Δ = −H⁻¹∇f_μ (Cholesky of H, our own linear algebra) and
-//    X = μ (F⁻¹ − F⁻¹ (Σ Δ_i F_i) F⁻¹), which satisfies F_i•X = c_i up to
-//    rounding and the trace-bound term μ trF_i/s (a primal-dual "corrector"
-//    on top of Ipopt's centring). When that X is not positive semidefinite
-//    (poor centring) the estimate is X = μ F(y)⁻¹.
+//    eval_grad_f return false, so Ipopt cuts the step back. A centring ends
+//    at the first Ipopt iterate (tested in Ipopt's iterate callback) whose
+//    Newton decrement δ = sqrt(ΔᵀHΔ/μ), Δ = −H⁻¹∇f_μ, is ≤
+//    centring_decrement; the Hessian is assembled once per point and reused
+//    by Ipopt. When a whole Ipopt run ends with δ ≥ 1, μ is raised tenfold
+//    and the point re-centred. The trace bound R keeps f_μ bounded below
+//    when the primal feasible set is unbounded in directions of zero cost
+//    (gpp100, qap5: no strictly feasible X); R = trace_bound_factor ·
+//    max(1, tr F(y₀)), enlarged by trace_bound_growth only when the bound
+//    binds (s < 10⁻³ R) or, at the end of the path, its multiplier μ/s
+//    spoils dual feasibility — growing it otherwise only worsens the
+//    conditioning of F(y).
+//  * Dual estimate. At the centred point the Newton step gives
+//    X = μ (F⁻¹ − F⁻¹ (Σ Δ_i F_i) F⁻¹) (symmetrised), which satisfies
+//    F_i•X = c_i up to rounding and the trace-bound term μ trF_i/s (a
+//    primal-dual "corrector" on top of Ipopt's centring), refined on the true
+//    residual; late on the path it is projected (least squares, Gram matrix
+//    of the F_i) onto F_i•X = c_i when it stays PSD. X is accepted when
+//    λ_min(X) ≥ −cone_tolerance/10; otherwise the estimate is X = μ F(y)⁻¹.
 //  * Barrier update (predictor). With the central-path tangent
 //    d = −H⁻¹c (dy/dμ = H⁻¹c/μ), the solver steps from y + Δ by β·d with
 //    β = min(1 − min_mu_ratio, step_fraction · α_max) (α_max: largest step to
 //    the boundary along d) and sets μ ← (1 − β) μ; Ipopt then re-centres.
 //  * Stop (phase II). When that X is PSD and err1, |err5|, err6 ≤ the targets.
+//    A run that ends otherwise reports the best point seen whose λ_min(F(y))
+//    exceeds the rounding bound ε‖Σ|y_i||F_i| + |F_0|‖_F.
 //  * Phase I. If F(0) is not positive definite, the same loop runs on
 //    minimise t s.t. F(y) + t I ⪰ 0 from (0, t₀) and stops at the first
 //    Ipopt iterate with t < 0 (a strictly feasible y). If the phase-I dual
