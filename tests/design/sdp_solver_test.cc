@@ -139,39 +139,9 @@ TEST_P(WellPosed, OptimalWithinOneMillionthOfTheReference) {
 // The well-posed instances of the issue that reach `optimal` (all run in
 // CI; none was moved to the benchmark).
 INSTANTIATE_TEST_SUITE_P(Sdplib, WellPosed,
-                         ::testing::Values("control1", "control2", "truss1", "truss2", "truss3", "truss4", "truss5",
-                                           "truss6", "truss7", "truss8", "theta1", "theta2", "mcp100", "qap5", "gpp100",
-                                           "arch0"));
-
-// NOT MET: the issue asks for `optimal` on these too. The dual estimate's
-// feasibility stalls at ‖(F_i•X − c_i)_i‖₂ ≈ 3e-7 (err1 ≈ 1.2e-7 on control3,
-// above 1e-7 on control4): near the end the barrier Hessian's condition
-// number passes 1/ε, so neither the Newton correction nor its refinement
-// reduces the residual further, and the least-squares projection onto
-// F_i•X = c_i would leave the cone. What is asserted is what comes out: never
-// `optimal`, a strictly feasible primal point whose objective cannot be below
-// the optimum, status `inaccurate` with the objective within 1e-6 of the
-// reference.
-class Shortfall : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(Shortfall, HonestStatusAndFeasiblePoint) {
-  const std::string name = GetParam();
-  const SdpProblem p = ReadSdpaFile(testing::DataPath("sdplib/" + name + ".dat-s"));
-  const SdpResult r = SolveSdp(p);
-  std::printf("[sdplib] %-9s %s\n", name.c_str(), r.Summary().c_str());
-  ASSERT_NE(r.status, Status::kSolved) << "now optimal: move " << name << " to WellPosed";
-  ASSERT_EQ(r.y.size(), p.num_variables());
-  const Check c = Recheck(p, r);
-  EXPECT_GT(c.lmin_Z, 0.0);
-  const double csdp = std::stod(References().at(name).runs.at("csdp")[11]);
-  EXPECT_GE(r.primal_objective, csdp - 1e-6 * std::max(1.0, std::abs(csdp)));
-  EXPECT_EQ(r.status, Status::kSolvedInaccurate);
-  std::string against;
-  EXPECT_LE(RelativeError(name, r.primal_objective, &against), 1e-6) << against;
-  EXPECT_LE(c.err1, 1e-5);
-  EXPECT_LE(std::abs(c.err5), 1e-5);
-}
-INSTANTIATE_TEST_SUITE_P(Sdplib, Shortfall, ::testing::Values("control3", "control4"));
+                         ::testing::Values("control1", "control2", "control3", "control4", "truss1", "truss2", "truss3",
+                                           "truss4", "truss5", "truss6", "truss7", "truss8", "theta1", "theta2",
+                                           "mcp100", "qap5", "gpp100", "arch0"));
 
 class PrimalInfeasible : public ::testing::TestWithParam<std::string> {};
 

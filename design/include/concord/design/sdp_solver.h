@@ -85,8 +85,9 @@ struct SdpSolverOptions {
   // δ = sqrt(ΔᵀHΔ/μ) (Δ = −H⁻¹∇f_μ) is ≤ this; δ < 1 keeps the corrected dual
   // estimate positive definite.
   double centring_decrement = 0.5;
-  // Ipopt iterations per centring.
-  int max_centring_iterations = 60;
+  // Ipopt iterations per centring (a centring that needs more is abandoned:
+  // μ is raised, or the run ends after three in a row).
+  int max_centring_iterations = 30;
   // Barrier updates (outer iterations), over both phases.
   int max_outer_iterations = 150;
   // Ipopt iterations (Newton steps), over all centrings and both phases.
