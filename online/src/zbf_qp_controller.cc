@@ -36,6 +36,17 @@ Status ZbfQpController::Setup(int num_agents, const ZbfQpOptions& o) {
     return fail("velocity_barrier_gain_per_s must be finite and > 0, got " +
                 std::to_string(o.velocity_barrier_gain_per_s));
   if (!(o.min_gap_m > 0.0)) return fail("min_gap_m must be > 0");
+  if (o.repair == ZbfRepair::kNeighbourhood) {
+    if (o.repair_hops < 0 || o.repair_max_hops < o.repair_hops)
+      return fail("repair_hops must be ≥ 0 and ≤ repair_max_hops, got " + std::to_string(o.repair_hops) + " and " +
+                  std::to_string(o.repair_max_hops));
+    if (o.repair_max_agents < 1 || o.repair_max_rows < 1)
+      return fail("repair_max_agents and repair_max_rows must be ≥ 1");
+    const PairwiseProjectionOptions& r = o.repair_solver;
+    if (r.max_iterations < 1 || !(r.margin >= 0.0) || !(r.tolerance > 0.0) ||
+        !(r.step_fraction > 0.0 && r.step_fraction < 1.0))
+      return fail("repair_solver needs max_iterations ≥ 1, margin ≥ 0, tolerance > 0 and step_fraction in (0, 1)");
+  }
   for (std::size_t k = 0; k < o.obstacles.size(); ++k) {
     if (!o.obstacles[k].centre.allFinite() || !(o.obstacles[k].radius_m >= 0.0) ||
         !std::isfinite(o.obstacles[k].radius_m))
@@ -69,6 +80,18 @@ Status ZbfQpController::Setup(int num_agents, const ZbfQpOptions& o) {
   rows_a_.assign(capacity, Eigen::Vector2d::Zero());
   rows_b_.assign(capacity, 0.0);
   fell_back_.assign(n, 0);
+  if (o.repair == ZbfRepair::kNeighbourhood) {
+    const std::size_t ga = static_cast<std::size_t>(std::min(o.repair_max_agents, num_agents));
+    hop_.assign(n, -1);
+    label_.assign(n, -1);
+    queue_.assign(n, 0);
+    local_.assign(n, -1);
+    group_.assign(n, 0);
+    repair_rows_.assign(static_cast<std::size_t>(o.repair_max_rows), PairwiseRow{});
+    projector_.Setup(static_cast<int>(ga), o.repair_max_rows);
+    group_nominal_.assign(ga, Eigen::Vector2d::Zero());
+    group_u_.assign(ga, Eigen::Vector2d::Zero());
+  }
   options_ = o;
   n_ = num_agents;
   set_up_ = true;
@@ -101,6 +124,17 @@ double ZbfQpController::PushCapacity(int i, const Eigen::Vector2d& dir,
   return c;
 }
 
+double ZbfQpController::Share(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v) const noexcept {
+  const ZbfQpOptions& o = options_;
+  double share = o.alpha[i] / (o.alpha[i] + o.alpha[j]);  // (6.22)
+  if (o.share_rule == ZbfShareRule::kCapacity && z.distance > 0.0) {
+    const Eigen::Vector2d away = z.dp / z.distance;  // pushes i away from j
+    const double ci = PushCapacity(i, away, v), cj = PushCapacity(j, -away, v);
+    if (ci + cj > 0.0) share = ci / (ci + cj);
+  }
+  return share;
+}
+
 int ZbfQpController::AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) noexcept {
   const ZbfQpOptions& o = options_;
   int rows = 0, neighbours = 0;
@@ -109,14 +143,8 @@ int ZbfQpController::AgentRows(int i, std::span<const Eigen::Vector2d> p, std::s
     if (d > std::max(radius_[i], radius_[j])) return;
     const double asum = ai + o.alpha[j];
     const ZbfPair z = ComputeZbfPair(p[i], v[i], p[j], v[j], asum, o.safety_distance_m, o.gamma, o.min_gap_m);
-    double share = ai / asum;  // (6.22)
-    if (o.share_rule == ZbfShareRule::kCapacity && z.distance > 0.0) {
-      const Eigen::Vector2d away = z.dp / z.distance;  // pushes i away from j
-      const double ci = PushCapacity(i, away, v), cj = PushCapacity(j, -away, v);
-      if (ci + cj > 0.0) share = ci / (ci + cj);
-    }
-    rows_a_[rows] = -z.dp;        // Ā_ij = −Δp_ijᵀ (6.24)
-    rows_b_[rows] = share * z.b;  // b̄_ij (6.22), split by the share rule
+    rows_a_[rows] = -z.dp;                    // Ā_ij = −Δp_ijᵀ (6.24)
+    rows_b_[rows] = Share(i, j, z, v) * z.b;  // b̄_ij (6.22), split by the share rule
     ++rows;
     ++neighbours;
     stats_.min_barrier = std::min(stats_.min_barrier, z.h);
@@ -178,10 +206,140 @@ Status ZbfQpController::Step(std::span<const Eigen::Vector2d> p, std::span<const
     if (r.status == Status::kSolved) {
       stats_.max_kkt_residual = std::max(stats_.max_kkt_residual, r.kkt_residual);
     } else {
-      ++stats_.fallbacks;
+      ++stats_.infeasible;
     }
   }
+  stats_.fallbacks = stats_.infeasible;
+  if (stats_.infeasible > 0 && options_.repair == ZbfRepair::kNeighbourhood) Repair(p, v, u_nominal, u);
   return stats_.fallbacks > 0 ? Status::kPrimalInfeasible : Status::kSolved;
+}
+
+bool ZbfQpController::SolveGroup(int size, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                                 std::span<const Eigen::Vector2d> u_nominal, std::span<Eigen::Vector2d> u) noexcept {
+  const ZbfQpOptions& o = options_;
+  if (size > static_cast<int>(group_u_.size())) return false;
+  for (int k = 0; k < size; ++k) local_[group_[k]] = k;
+  const int capacity = static_cast<int>(repair_rows_.size());
+  int rows = 0;
+  bool overflow = false;
+  auto add = [&](int li, int lj, const Eigen::Vector2d& a, const Eigen::Vector2d& c, double b) {
+    if (rows == capacity) {
+      overflow = true;
+      return;
+    }
+    repair_rows_[rows++] = PairwiseRow{li, lj, a, c, b, true};
+  };
+  for (int k = 0; k < size && !overflow; ++k) {
+    const int i = group_[k];
+    const double ai = o.alpha[i];
+    grid_.ForEachNeighbour(i, max_radius_, [&](int j, double d) {
+      if (d > std::max(radius_[i], radius_[j])) return;
+      const int lj = local_[j];
+      if (lj >= 0 && j < i) return;  // the pair row was added from j's side
+      const ZbfPair z =
+          ComputeZbfPair(p[i], v[i], p[j], v[j], ai + o.alpha[j], o.safety_distance_m, o.gamma, o.min_gap_m);
+      if (lj >= 0) {
+        add(k, lj, -z.dp, z.dp, z.b);  // (6.19)–(6.21), the whole b_ij
+      } else {
+        add(k, -1, -z.dp, Eigen::Vector2d::Zero(), Share(i, j, z, v) * z.b);  // i's share; j meets the rest
+      }
+    });
+    for (const CircularObstacle& ob : o.obstacles) {
+      const double offset = o.safety_distance_m + ob.radius_m;
+      if ((p[i] - ob.centre).norm() - ob.radius_m > obstacle_radius_[i]) continue;
+      const ZbfPair z =
+          ComputeZbfPair(p[i], v[i], ob.centre, Eigen::Vector2d::Zero(), ai, offset, o.gamma, o.min_gap_m);
+      add(k, -1, -z.dp, Eigen::Vector2d::Zero(), z.b);
+    }
+    for (int c = 0; c < 2; ++c) {
+      double upper = ai, lower = ai;  // the box ‖u_i‖∞ ≤ α_i
+      if (o.enforce_velocity_limits) {
+        upper = std::min(upper, o.velocity_barrier_gain_per_s * (o.beta[i] - v[i][c]));
+        lower = std::min(lower, o.velocity_barrier_gain_per_s * (o.beta[i] + v[i][c]));
+      }
+      Eigen::Vector2d e = Eigen::Vector2d::Zero();
+      e[c] = 1.0;
+      add(k, -1, e, Eigen::Vector2d::Zero(), upper);
+      repair_rows_[rows - 1].tighten = false;  // clamped exactly below
+      add(k, -1, -e, Eigen::Vector2d::Zero(), lower);
+      repair_rows_[rows - 1].tighten = false;
+    }
+    group_nominal_[k] = u_nominal[i];
+  }
+  bool ok = false;
+  if (!overflow) {
+    const PairwiseProjectionResult r =
+        projector_.Solve(std::span<const Eigen::Vector2d>(group_nominal_.data(), size),
+                         std::span<const PairwiseRow>(repair_rows_.data(), rows),
+                         std::span<Eigen::Vector2d>(group_u_.data(), size), o.repair_solver);
+    ++stats_.repair_groups;
+    stats_.repair_max_group = std::max(stats_.repair_max_group, size);
+    ok = r.status == Status::kSolved || r.status == Status::kSolvedInaccurate;
+  }
+  for (int k = 0; k < size; ++k) {
+    const int i = group_[k];
+    local_[i] = -1;
+    if (!ok) continue;
+    // The box and velocity rows hold to rounding (≤ 1e-12 relative); clamp to
+    // them exactly. The change is far below the safety rows' margin.
+    const double a = o.alpha[i];
+    for (int c = 0; c < 2; ++c) {
+      double hi = a, lo = -a;
+      if (o.enforce_velocity_limits) {
+        hi = std::min(hi, o.velocity_barrier_gain_per_s * (o.beta[i] - v[i][c]));
+        lo = std::max(lo, -o.velocity_barrier_gain_per_s * (o.beta[i] + v[i][c]));
+      }
+      group_u_[k][c] = std::min(std::max(group_u_[k][c], lo), hi);
+    }
+    u[i] = group_u_[k];
+    if (fell_back_[i]) {
+      fell_back_[i] = 0;
+      ++stats_.repaired;
+      --stats_.fallbacks;
+    }
+  }
+  return ok;
+}
+
+void ZbfQpController::Repair(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                             std::span<const Eigen::Vector2d> u_nominal, std::span<Eigen::Vector2d> u) noexcept {
+  const ZbfQpOptions& o = options_;
+  auto linked = [&](int i, int j, double d) { return d <= std::max(radius_[i], radius_[j]); };
+  int marked_before = -1;
+  for (int hops = o.repair_hops; hops <= o.repair_max_hops && stats_.fallbacks > 0; ++hops) {
+    // Multi-source breadth-first search from the agents still on the fallback.
+    std::fill(hop_.begin(), hop_.end(), -1);
+    int head = 0, tail = 0;
+    for (int i = 0; i < n_; ++i)
+      if (fell_back_[i]) hop_[i] = 0, queue_[tail++] = i;
+    while (head < tail) {
+      const int i = queue_[head++];
+      if (hop_[i] == hops) continue;
+      grid_.ForEachNeighbour(i, max_radius_, [&](int j, double d) {
+        if (hop_[j] < 0 && linked(i, j, d)) hop_[j] = hop_[i] + 1, queue_[tail++] = j;
+      });
+    }
+    if (tail == marked_before) break;  // one more hop reaches no new agent: the same groups again
+    marked_before = tail;
+    // Connected components of the marked agents; one joint QP each, only for
+    // components that still contain an agent on the fallback.
+    std::fill(label_.begin(), label_.end(), -1);
+    for (int s = 0; s < n_; ++s) {
+      if (hop_[s] < 0 || label_[s] >= 0) continue;
+      int size = 0, scan = 0;
+      bool needs = false;
+      label_[s] = s;
+      group_[size++] = s;
+      while (scan < size) {
+        const int i = group_[scan++];
+        needs = needs || fell_back_[i];
+        grid_.ForEachNeighbour(i, max_radius_, [&](int j, double d) {
+          if (hop_[j] >= 0 && label_[j] < 0 && linked(i, j, d)) label_[j] = s, group_[size++] = j;
+        });
+      }
+      if (needs) SolveGroup(size, p, v, u_nominal, u);
+    }
+  }
 }
 
 int ZbfQpController::AgentConstraints(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,

@@ -17,6 +17,7 @@
 #include "concord/online/lqr_consensus_controller.h"
 #include "concord/online/neighbour_grid.h"
 #include "concord/online/zbf.h"
+#include "support/allocation_counter.h"
 
 namespace concord::online {
 namespace {
@@ -127,7 +128,7 @@ ZbfQpOptions BenchOptions(int n) {
 }
 
 TEST(ZbfQpController, CbfConditionHoldsOnRandomScenes) {
-  int checked = 0, active = 0, scenes_with_fallback = 0;
+  int checked = 0, active = 0, scenes_with_fallback = 0, repaired = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     Scene s = GridScene(12, 0.3, 0.03, seed, 0.75);
     const int n = static_cast<int>(s.p.size());
@@ -142,6 +143,7 @@ TEST(ZbfQpController, CbfConditionHoldsOnRandomScenes) {
     const Status st = ctrl.Step(s.p, s.v, s.u_nom, u);
     ASSERT_NE(st, Status::kInvalidInput);
     if (st == Status::kPrimalInfeasible) ++scenes_with_fallback;
+    repaired += ctrl.stats().repaired;
     EXPECT_LE(ctrl.stats().max_kkt_residual, 1e-12);
     for (int i = 0; i < n; ++i) {
       EXPECT_LE(u[i].lpNorm<Eigen::Infinity>(), o.alpha[i]);
@@ -166,10 +168,82 @@ TEST(ZbfQpController, CbfConditionHoldsOnRandomScenes) {
       }
     }
   }
-  std::printf("pairs checked %d, nominal-violating pairs %d, scenes with a fallback %d\n", checked, active,
-              scenes_with_fallback);
+  std::printf("pairs checked %d, nominal-violating pairs %d, scenes with a fallback %d, agents repaired %d\n", checked,
+              active, scenes_with_fallback, repaired);
   EXPECT_GT(checked, 5000);
   EXPECT_GT(active, 100);  // the nominal input violates (6.18) often: the QP does work
+}
+
+// Agent 1 at rest between agents 0 and 2, which approach it at 0.5 m/s from
+// both sides 0.794 m away. Each pair needs a separating acceleration of about
+// 0.44 m/s² in total; split (6.22) gives agent 1 half of each, in opposite
+// directions, so its own QP has no feasible point — but 0 and 2 can brake
+// alone. The repair must find exactly the centralized QP's answer (the group
+// is all three agents) and meet (6.18) for both pairs.
+TEST(ZbfQpController, NeighbourhoodRepairResolvesASqueeze) {
+  const std::vector<Eigen::Vector2d> p = {{-0.794, 0.0}, {0.0, 0.0}, {0.794, 0.0}};
+  const std::vector<Eigen::Vector2d> v = {{0.5, 0.0}, {0.0, 0.0}, {-0.5, 0.0}};
+  const std::vector<Eigen::Vector2d> u_nom(3, Eigen::Vector2d::Zero());
+  ZbfQpOptions o = BenchOptions(3);
+  o.sensing_radius_m = 0.0;  // the corrected (6.23) radius, ≈ 4.98 m
+  o.allow_short_radius = false;
+  o.repair = ZbfRepair::kNone;
+  ZbfQpController plain;
+  ASSERT_EQ(plain.Setup(3, o), Status::kSolved) << plain.message();
+  std::vector<Eigen::Vector2d> u(3);
+  EXPECT_EQ(plain.Step(p, v, u_nom, u), Status::kPrimalInfeasible);
+  EXPECT_EQ(plain.stats().infeasible, 1);
+  EXPECT_EQ(plain.stats().fallbacks, 1);
+  EXPECT_TRUE(plain.fell_back()[1]);
+
+  o.repair = ZbfRepair::kNeighbourhood;
+  ZbfQpController ctrl;
+  ASSERT_EQ(ctrl.Setup(3, o), Status::kSolved) << ctrl.message();
+  EXPECT_EQ(ctrl.Step(p, v, u_nom, u), Status::kSolved);
+  EXPECT_EQ(ctrl.stats().infeasible, 1);
+  EXPECT_EQ(ctrl.stats().repaired, 1);
+  EXPECT_EQ(ctrl.stats().fallbacks, 0);
+  EXPECT_EQ(ctrl.stats().repair_max_group, 3);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_FALSE(ctrl.fell_back()[i]);
+    EXPECT_LE(u[i].lpNorm<Eigen::Infinity>(), 1.0);
+  }
+  for (const auto& [i, j] : {std::pair{0, 1}, std::pair{1, 2}}) {
+    const double h = BarrierValue(p[i], v[i], p[j], v[j], 2.0, 0.1);
+    const double hdot = HdotNumeric(p[i], v[i], u[i], p[j], v[j], u[j], 2.0, 0.1);
+    EXPECT_GE(hdot + 0.1 * h * h * h, -1e-6) << "pair " << i << "," << j;
+  }
+  SparseQpProblem qp;
+  ASSERT_TRUE(ctrl.AssembleCentralized(p, v, u_nom, qp));
+  SparseQpSolver solver;
+  const SparseQpResult r = solver.Solve(qp);
+  ASSERT_EQ(r.status, Status::kSolved) << r.Summary();
+  double f = 0.0;
+  for (int i = 0; i < 3; ++i) f += 0.5 * (u[i] - u_nom[i]).squaredNorm();
+  EXPECT_NEAR(f, r.objective, 1e-7 * (1.0 + r.objective));
+  EXPECT_NEAR(u[1].norm(), 0.0, 1e-6);  // the squeezed agent need not move
+}
+
+// Step() allocates nothing, on a dense random scene (many constraints, some
+// per-agent QPs infeasible, so the repair and the fallback run too).
+TEST(ZbfQpController, StepDoesNotAllocate) {
+  Scene s = GridScene(12, 0.3, 0.03, 3, 0.75);
+  const int n = static_cast<int>(s.p.size());
+  std::mt19937_64 rng(1003);
+  std::uniform_real_distribution<double> un(-1.0, 1.0);
+  for (int i = 0; i < n; ++i) s.u_nom[i] = {un(rng), un(rng)};
+  ZbfQpController ctrl;
+  ASSERT_EQ(ctrl.Setup(n, BenchOptions(n)), Status::kSolved) << ctrl.message();
+  std::vector<Eigen::Vector2d> u(n);
+  const long before = concord::testing::AllocationCount();
+  int infeasible = 0;
+  for (int k = 0; k < 5; ++k) {
+    (void)ctrl.Step(s.p, s.v, s.u_nom, u);
+    infeasible += ctrl.stats().infeasible;
+  }
+  EXPECT_EQ(concord::testing::AllocationCount() - before, 0);
+  EXPECT_GT(ctrl.stats().pair_constraints, 1000);
+  std::printf("infeasible per-agent QPs over 5 steps: %d\n", infeasible);
 }
 
 TEST(ZbfQpController, RejectsShortRadiusUnlessAllowed) {

@@ -36,11 +36,30 @@
 // the rule is (6.22) whenever (6.22) is feasible for the pair. If c_i + c_j = 0
 // (both at their limits) it falls back to (6.22).
 //
+// Neighbourhood repair (ZbfRepair::kNeighbourhood, the default). When an
+// agent's QP (6.24) has no feasible point — it is squeezed between
+// approaching neighbours, so its shares of two opposite pair constraints
+// cannot both be met although the neighbours could brake for it — the split
+// (6.22) is undone locally: the infeasible agents and every agent within
+// `repair_hops` neighbour hops of them form groups (connected components of
+// the neighbour relation), and each group solves one joint QP
+//   minimise ½Σ_{k∈G}‖u_k − û_k‖²
+//   s.t. (6.19) with the whole b_ij for every neighbour pair inside G,
+//        the agent's own share (same rule as above) for pairs with agents
+//        outside G (whose per-agent QPs were feasible and already meet the
+//        other share, so (6.19) holds for those pairs too),
+//        obstacles, velocity barriers and the box of every member,
+// by pairwise_projection.h. This is the centralized QP restricted to G, i.e.
+// a one- to `repair_hops`-hop negotiation between neighbours. If a group's QP
+// finds no feasible point the hop count grows by one, up to
+// repair_max_hops; what is still infeasible then keeps the minimal-slack
+// fallback below.
+//
 // Setup() checks everything and allocates; Step() never allocates or throws.
-// When an agent's QP is infeasible (squeezed between approaching
-// neighbours) it gets the minimal-slack fallback of dense_qp2d.h with the
-// box kept hard, its flag in fell_back() is set and the step's status is
-// kPrimalInfeasible — never a silent unsafe input.
+// When an agent's QP is infeasible and not repaired it gets the minimal-slack
+// fallback of dense_qp2d.h with the box kept hard, its flag in fell_back()
+// is set and the step's status is kPrimalInfeasible — never a silent unsafe
+// input.
 
 #include <Eigen/Core>
 #include <limits>
@@ -51,13 +70,20 @@
 #include "concord/models/status.h"
 #include "concord/online/dense_qp2d.h"
 #include "concord/online/neighbour_grid.h"
+#include "concord/online/pairwise_projection.h"
 #include "concord/online/sparse_qp.h"
+#include "concord/online/zbf.h"
 
 namespace concord::online {
 
 struct CircularObstacle {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // m
   double radius_m = 0.0;                             // ≥ 0; enters the distance: D = D_s + radius
+};
+
+enum class ZbfRepair {
+  kNone,           // infeasible per-agent QPs go straight to the minimal-slack fallback
+  kNeighbourhood,  // joint QP over the infeasible agents' neighbourhoods first (see above)
 };
 
 enum class ZbfShareRule {
@@ -84,11 +110,24 @@ struct ZbfQpOptions {
   ZbfShareRule share_rule = ZbfShareRule::kCapacity;
   DenseQp2dOptions qp;
   std::vector<CircularObstacle> obstacles;
+  // Neighbourhood repair: first hop count, largest hop count, and the storage
+  // reserved at Setup() (a group larger than repair_max_agents or with more
+  // than repair_max_rows rows is not repaired and keeps the fallback).
+  ZbfRepair repair = ZbfRepair::kNeighbourhood;
+  int repair_hops = 1;
+  int repair_max_hops = 3;
+  int repair_max_agents = 256;
+  int repair_max_rows = 32768;
+  PairwiseProjectionOptions repair_solver;
 };
 
 // Diagnostics of the last Step().
 struct ZbfStepStats {
-  int fallbacks = 0;             // agents whose QP had no feasible point
+  int infeasible = 0;            // agents whose own QP (6.24) had no feasible point
+  int repaired = 0;              // of those, agents whose input came from a feasible neighbourhood repair
+  int repair_groups = 0;         // joint QPs solved (counting retries with more hops)
+  int repair_max_group = 0;      // agents in the largest group solved
+  int fallbacks = 0;             // agents left on the minimal-slack fallback (infeasible − repaired)
   int pair_constraints = 0;      // agent–agent constraints formed (each pair counted from both sides)
   int obstacle_constraints = 0;  // agent–obstacle constraints formed
   int max_neighbours = 0;        // largest |N_i|
@@ -134,7 +173,7 @@ class ZbfQpController {
   // Corrected (6.23) radius of agent i (m), whatever sensing_radius_m says.
   double corrected_radius(int i) const { return corrected_radius_[i]; }
   const ZbfStepStats& stats() const { return stats_; }
-  // 1 where agent i fell back in the last Step().
+  // 1 where agent i is on the minimal-slack fallback after the last Step().
   const std::vector<unsigned char>& fell_back() const { return fell_back_; }
   const ZbfQpOptions& options() const { return options_; }
   const std::string& message() const { return message_; }
@@ -147,6 +186,14 @@ class ZbfQpController {
   double PushCapacity(int i, const Eigen::Vector2d& dir, std::span<const Eigen::Vector2d> v) const noexcept;
   // Fills the rows of agent i's QP; returns their number.
   int AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) noexcept;
+  // Share of b_ij that agent i takes under the share rule (6.22).
+  double Share(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v) const noexcept;
+  // Neighbourhood repair of the agents flagged in fell_back_ (see above).
+  void Repair(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+              std::span<const Eigen::Vector2d> u_nominal, std::span<Eigen::Vector2d> u) noexcept;
+  // Solves the joint QP of the agents group_[0 … size−1]; true when feasible.
+  bool SolveGroup(int size, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                  std::span<const Eigen::Vector2d> u_nominal, std::span<Eigen::Vector2d> u) noexcept;
 
   ZbfQpOptions options_;
   int n_ = 0;
@@ -157,6 +204,13 @@ class ZbfQpController {
   std::vector<Eigen::Vector2d> rows_a_;
   std::vector<double> rows_b_;
   std::vector<unsigned char> fell_back_;
+  // Repair storage (allocated in Setup()): hop distance and group label per
+  // agent, BFS queue, one group's members, local index per agent, rows,
+  // multipliers and the group's nominal and repaired inputs.
+  std::vector<int> hop_, label_, queue_, group_, local_;
+  std::vector<PairwiseRow> repair_rows_;
+  PairwiseProjector projector_;
+  std::vector<Eigen::Vector2d> group_nominal_, group_u_;
   ZbfStepStats stats_;
   std::string message_;
 };
