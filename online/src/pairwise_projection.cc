@@ -42,6 +42,7 @@ void PairwiseProjector::Setup(int max_agents, int max_rows) {
   max_rows_ = std::max(0, max_rows);
   const int n = 2 * max_agents_;
   h_.setZero(n, n);
+  first_.assign(static_cast<std::size_t>(n), 0);
   for (Eigen::VectorXd* v : {&x_, &dx_, &rhs_, &rd_}) v->setZero(n);
   for (Eigen::VectorXd* v : {&s_, &z_, &b_, &rp_, &ds_, &dz_, &w_, &rc_, &ds_aff_, &dz_aff_}) v->setZero(max_rows_);
 }
@@ -80,6 +81,15 @@ PairwiseProjectionResult PairwiseProjector::Solve(std::span<const Eigen::Vector2
     return res;
   }
   auto nominal = [&](int k) { return u_nominal[k / 2][k % 2]; };
+  for (int r = 0; r < n; ++r) first_[r] = r;
+  for (int k = 0; k < m; ++k) {
+    int idx[4];
+    double coef[4];
+    const int e = RowEntries(rows[k], idx, coef);
+    for (int p = 0; p < e; ++p)
+      for (int q = 0; q < e; ++q) first_[idx[p]] = std::min(first_[idx[p]], idx[q]);
+  }
+  // Cholesky fills only within each row's envelope first_[r] … r.
   for (int k = 0; k < m; ++k) {
     s_[k] = std::max(b_[k] - RowDot(rows[k], x_), 1.0);
     z_[k] = 1.0;
@@ -90,15 +100,15 @@ PairwiseProjectionResult PairwiseProjector::Solve(std::span<const Eigen::Vector2
   auto direction = [&] {
     rhs_.head(n) = -rd_.head(n);
     for (int k = 0; k < m; ++k) RowAxpy(rows[k], -(w_[k] * rp_[k] + rc_[k] / s_[k]), rhs_);
-    for (int r = 0; r < n; ++r) {  // L y = rhs
+    for (int r = 0; r < n; ++r) {  // L y = rhs, within the envelope
+      const int f = first_[r];
       double v = rhs_[r];
-      for (int c = 0; c < r; ++c) v -= h_(r, c) * rhs_[c];
+      for (int c = f; c < r; ++c) v -= h_(r, c) * rhs_[c];
       rhs_[r] = v / h_(r, r);
     }
-    for (int r = n - 1; r >= 0; --r) {  // Lᵀ Δx = y
-      double v = rhs_[r];
-      for (int c = r + 1; c < n; ++c) v -= h_(c, r) * dx_[c];
-      dx_[r] = v / h_(r, r);
+    for (int r = n - 1; r >= 0; --r) {  // Lᵀ Δx = y, column by column
+      dx_[r] = rhs_[r] / h_(r, r);
+      for (int c = first_[r]; c < r; ++c) rhs_[c] -= h_(r, c) * dx_[r];
     }
     for (int k = 0; k < m; ++k) {
       dz_[k] = w_[k] * (RowDot(rows[k], dx_) + rp_[k]) + rc_[k] / s_[k];
@@ -122,7 +132,11 @@ PairwiseProjectionResult PairwiseProjector::Solve(std::span<const Eigen::Vector2
       break;
     }
     // Reduced matrix I + Σ w_r m_r m_rᵀ (lower triangle) and its Cholesky factor.
-    for (int c = 0; c < n; ++c) h_.col(c).segment(c, n - c).setZero(), h_(c, c) = 1.0;
+    // Reduced matrix I + Σ w_r m_r m_rᵀ (lower triangle, row-major, only the
+    // envelope first_[r] … r of each row) and its Cholesky factor in place.
+    // The envelope is the profile of the rows' couplings; with the agents in
+    // breadth-first order (as ZbfQpController passes them) it is narrow.
+    for (int r = 0; r < n; ++r) h_.row(r).segment(first_[r], r - first_[r] + 1).setZero(), h_(r, r) = 1.0;
     for (int k = 0; k < m; ++k) {
       w_[k] = z_[k] / s_[k];
       int idx[4];
@@ -132,20 +146,21 @@ PairwiseProjectionResult PairwiseProjector::Solve(std::span<const Eigen::Vector2
         for (int q = 0; q < e; ++q)
           if (idx[p] >= idx[q]) h_(idx[p], idx[q]) += w_[k] * coef[p] * coef[q];
     }
-    for (int c = 0; c < n; ++c) {
-      double d = h_(c, c);
-      for (int k = 0; k < c; ++k) d -= h_(c, k) * h_(c, k);
+    for (int r = 0; r < n && !broke_down; ++r) {
+      const int fr = first_[r];
+      for (int c = fr; c < r; ++c) {
+        const int k0 = std::max(fr, first_[c]);
+        double v = h_(r, c);
+        for (int k = k0; k < c; ++k) v -= h_(r, k) * h_(c, k);
+        h_(r, c) = v / h_(c, c);
+      }
+      double d = h_(r, r);
+      for (int k = fr; k < r; ++k) d -= h_(r, k) * h_(r, k);
       if (!(d > 0.0) || !std::isfinite(d)) {
         broke_down = true;
         break;
       }
-      d = std::sqrt(d);
-      h_(c, c) = d;
-      for (int r = c + 1; r < n; ++r) {
-        double v = h_(r, c);
-        for (int k = 0; k < c; ++k) v -= h_(r, k) * h_(c, k);
-        h_(r, c) = v / d;
-      }
+      h_(r, r) = std::sqrt(d);
     }
     if (broke_down) break;
     // Mehrotra predictor (affine scaling), then the centred corrector.

@@ -13,7 +13,7 @@
 name: ch6_swap_n10
 chapter: 6
 description: 10 planar double integrators (6.1), LQR consensus (6.3) made safe by the ZBF-QP (6.24).
-time: {step_s: 0.01, horizon_s: 40}
+time: {step_s: 0.01, horizon_s: 60}
 model: {kind: double_integrator, max_acceleration: 1.0, max_speed: 0.5}
 agents:
   - x0: [1.499758, 0.026917, 0, 0]

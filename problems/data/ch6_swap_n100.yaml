@@ -13,7 +13,7 @@
 name: ch6_swap_n100
 chapter: 6
 description: 100 planar double integrators (6.1), LQR consensus (6.3) made safe by the ZBF-QP (6.24).
-time: {step_s: 0.01, horizon_s: 120}
+time: {step_s: 0.01, horizon_s: 160}
 model: {kind: double_integrator, max_acceleration: 1.0, max_speed: 0.5}
 agents:
   - x0: [3.999841, -0.035621, 0, 0]

@@ -91,7 +91,7 @@ CHOICE: gamma = {gamma}; horizon {horizon} s; goal_tolerance 0.1 m. Everything e
 
 
 if __name__ == "__main__":
-    swap(10, 1.5, 40, 0.1, 10)
-    swap(100, 4.0, 120, 1.0, 100)
+    swap(10, 1.5, 60, 0.1, 10)
+    swap(100, 4.0, 160, 1.0, 100)
     swap(1000, 40.0, 240, 1.0, 1000, reproduce_horizon=30)
     crowd(200, 5.0, 90, 1.0, 200)

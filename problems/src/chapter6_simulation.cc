@@ -37,9 +37,12 @@
 // within the neighbour radius and robot–obstacle pairs (within any distance),
 // over all samples; min_clearance = min (‖Δp‖ − D_s [− obstacle radius]) over
 // the same pairs and samples (pairs beyond the radius have clearance ≥ radius −
-// D_s); qp_infeasible_steps = control steps where at least one QP had no
-// feasible point; fallback_steps = agent-steps that used the minimal-slack
-// fallback (centralized: steps that fell back to the per-agent inputs);
+// D_s); qp_infeasible_steps = control steps where at least one per-agent QP
+// (6.24) had no feasible point; repaired_agent_steps = agent-steps whose
+// infeasible QP was resolved by the neighbourhood repair (controller.repair,
+// zbf_qp_controller.h); fallback_steps = agent-steps left on the
+// minimal-slack fallback after it (centralized: steps that fell back to the
+// per-agent inputs);
 // final_tracking_error = max_i ‖p_i − (p_r + δ_i)‖₂ at the end; arrived =
 // robots within controller.goal_tolerance of their goal at the end;
 // qp_time_us_mean / _p99 over control steps of the time per QP: distributed =
@@ -153,6 +156,8 @@ Ch6Config Configure(const Problem& p, const std::string& gains_path) {
   z.enforce_velocity_limits = true;
   z.share_rule = c.value("share_rule", std::string("capacity")) == "alpha_ratio" ? online::ZbfShareRule::kAlphaRatio
                                                                                  : online::ZbfShareRule::kCapacity;
+  z.repair = c.value("repair", std::string("neighbourhood")) == "none" ? online::ZbfRepair::kNone
+                                                                       : online::ZbfRepair::kNeighbourhood;
   z.velocity_barrier_gain_per_s = 1.0 / cfg.T;
   if (c.contains("obstacles")) {
     for (const auto& o : c["obstacles"]) {
@@ -330,6 +335,7 @@ Ch6Run Run(const Problem& p, const std::string& gains_path) {
   };
   double min_h = kInf, min_clear = kInf, min_h_obs = kInf, max_speed = 0.0, max_acc = 0.0, max_kkt = 0.0;
   int qp_infeasible_steps = 0, fallback_steps = 0, deadlock_activations = 0, centralized_failures = 0;
+  int repaired_agent_steps = 0, repair_max_group = 0;
   std::vector<double> qp_us;
   qp_us.reserve(cfg.steps);
   std::map<std::string, int> centralized_failure_status;
@@ -382,21 +388,33 @@ Ch6Run Run(const Problem& p, const std::string& gains_path) {
       }
     }
     record(t, true, k);
-    const auto t0 = std::chrono::steady_clock::now();
-    const Status st = zbf.Step(pos, vel, u_nom, u);
-    double elapsed_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-    if (st == Status::kInvalidInput) {
-      finite = false;
-      break;
-    }
-    max_kkt = std::max(max_kkt, zbf.stats().max_kkt_residual);
+    // Per-agent QPs (and the neighbourhood repair): the controller in
+    // distributed mode, the fallback in centralized mode (computed there only
+    // when the sparse solve does not end kSolved).
+    auto distributed_step = [&]() {
+      const auto t0 = std::chrono::steady_clock::now();
+      const Status st = zbf.Step(pos, vel, u_nom, u);
+      const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      max_kkt = std::max(max_kkt, zbf.stats().max_kkt_residual);
+      return std::pair{st, us};
+    };
     if (!cfg.centralized) {
+      const auto [st, elapsed_us] = distributed_step();
+      if (st == Status::kInvalidInput) {
+        finite = false;
+        break;
+      }
       qp_us.push_back(elapsed_us / n);
-      if (zbf.stats().fallbacks > 0) ++qp_infeasible_steps;
+      if (zbf.stats().infeasible > 0) ++qp_infeasible_steps;
       fallback_steps += zbf.stats().fallbacks;
+      repaired_agent_steps += zbf.stats().repaired;
+      repair_max_group = std::max(repair_max_group, zbf.stats().repair_max_group);
     } else {
       online::SparseQpProblem qp;
-      zbf.AssembleCentralized(pos, vel, u_nom, qp);
+      if (!zbf.AssembleCentralized(pos, vel, u_nom, qp)) {
+        finite = false;
+        break;
+      }
       online::SparseQpWarmStart w;
       const bool warm = prev_sparse.x.size() == 2 * n && prev_sparse.y.size() == qp.A.rows();
       if (warm) w = {prev_sparse.x, prev_sparse.y};
@@ -415,7 +433,11 @@ Ch6Run Run(const Problem& p, const std::string& gains_path) {
         prev_sparse = r;
       } else {
         if (r.status == Status::kPrimalInfeasible) ++qp_infeasible_steps;
-        ++fallback_steps;  // the per-agent inputs of zbf.Step() stay applied
+        if (distributed_step().first == Status::kInvalidInput) {
+          finite = false;
+          break;
+        }
+        ++fallback_steps;  // the per-agent inputs of zbf.Step() (repaired where needed) are applied
         ++centralized_failures;
         ++centralized_failure_status[std::string(StatusName(r.status))];
         prev_sparse = online::SparseQpResult{};
@@ -467,6 +489,9 @@ Ch6Run Run(const Problem& p, const std::string& gains_path) {
   s["min_clearance"] = min_clear;
   s["qp_infeasible_steps"] = qp_infeasible_steps;
   s["fallback_steps"] = fallback_steps;
+  s["repair"] = cfg.zbf.repair == online::ZbfRepair::kNone ? "none" : "neighbourhood";
+  s["repaired_agent_steps"] = repaired_agent_steps;
+  s["repair_max_group"] = repair_max_group;
   s["centralized_failures"] = centralized_failures;
   s["centralized_failure_statuses"] = centralized_failure_status;
   s["centralized_cold_retries"] = centralized_cold_retries;

@@ -136,26 +136,34 @@ TEST(Chapter6Simulation, CircleSwapOfHundredRobotsIsSafeWithTheCentralizedQp) {
   EXPECT_TRUE(s["completed"].get<bool>());
 }
 
-// NOT MET (issue 6 asks safety for this swap): the distributed split (6.22) —
-// and the capacity rule — leave agents squeezed between neighbours in the
-// crowd at the centre (their share of two pairs cannot be met at once); the
-// minimal-slack fallback then cannot keep every pair safe. Measured on the
-// shipped scene (120 s): min_clearance −0.08 m, 2595 of 12000 steps with an
-// infeasible QP (−0.06 m and 3389 steps with (6.22) as printed). What holds and
-// is asserted: every infeasible QP is counted (never silent), unsafe samples
-// occur only in runs with fallbacks, and every robot still arrives.
-TEST(Chapter6Simulation, CircleSwapOfHundredRobotsDistributedReportsItsFallbacks) {
-  const Problem p = LoadProblemFile(concord::testing::SourcePath("problems/data/ch6_swap_n100.yaml"),
-                                    {"controller.qp=distributed"});
+// The same swap with the distributed controller (per-agent QPs (6.24), the
+// capacity share rule, and the neighbourhood repair of zbf_qp_controller.h for
+// agents whose own QP has no feasible point), over the shipped 160 s: safe at
+// every control step and sub-step, no agent left on the minimal-slack
+// fallback, every robot within 0.1 m of its goal (measured: all 100 from
+// 140 s on; 95 at 120 s, the old horizon). Without the repair
+// (controller.repair = none) the split leaves squeezed agents on the
+// fallback and the run is not safe: min_clearance < 0 is asserted too, so the
+// test shows what the repair changes (measured: −0.08 m, 2595 steps with an
+// infeasible QP, before the repair existed).
+TEST(Chapter6Simulation, CircleSwapOfHundredRobotsIsSafeWithTheDistributedQp) {
+  const Problem p =
+      LoadProblemFile(concord::testing::SourcePath("problems/data/ch6_swap_n100.yaml"), {"controller.qp=distributed"});
   const nlohmann::json s = Simulate(p, "swap100_distributed");
-  const int infeasible = s["qp_infeasible_steps"].get<int>();
-  const int fallbacks = s["fallback_steps"].get<int>();
-  EXPECT_GE(fallbacks, infeasible);
-  if (s["min_clearance"].get<double>() < 0.0 || s["min_barrier"].get<double>() < 0.0) {
-    EXPECT_GT(fallbacks, 0);
-  }
+  EXPECT_GE(s["min_barrier"].get<double>(), 0.0);
+  EXPECT_GE(s["min_clearance"].get<double>(), 0.0);
+  EXPECT_GT(s["qp_infeasible_steps"].get<int>(), 0);   // squeezes happen ...
+  EXPECT_GT(s["repaired_agent_steps"].get<int>(), 0);  // ... and are repaired
+  EXPECT_EQ(s["fallback_steps"].get<int>(), 0);
   EXPECT_EQ(s["arrived"].get<int>(), 100);
   EXPECT_TRUE(s["completed"].get<bool>());
+
+  const Problem plain = LoadProblemFile(concord::testing::SourcePath("problems/data/ch6_swap_n100.yaml"),
+                                        {"controller.qp=distributed", "controller.repair=none", "time.horizon_s=60"});
+  const nlohmann::json t = Simulate(plain, "swap100_distributed_no_repair");
+  EXPECT_GT(t["fallback_steps"].get<int>(), 0);
+  EXPECT_EQ(t["repaired_agent_steps"].get<int>(), 0);
+  EXPECT_LT(t["min_clearance"].get<double>(), 0.0);
 }
 
 // `concord simulate` on the shipped thesis scenario through the CLI: exit 0,

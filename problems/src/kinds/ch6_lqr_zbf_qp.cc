@@ -37,6 +37,12 @@ const bool kRegistered = [] {
        "its box and velocity barrier (equals (6.22) when no velocity barrier binds); alpha_ratio = (6.22) as printed")
       .Choices({"capacity", "alpha_ratio"})
       .Default("capacity");
+  c.String("repair",
+           "what an agent whose QP (6.24) has no feasible point gets: neighbourhood = one joint QP with its "
+           "neighbours one hop away (the whole b_ij inside the group; up to three hops while it stays infeasible), "
+           "then the minimal-slack fallback; none = the minimal-slack fallback at once")
+      .Choices({"neighbourhood", "none"})
+      .Default("neighbourhood");
   c.Bool("allow_unsafe_start", "accept a start inside the unsafe set").Default(false);
   c.Number("goal_tolerance", "a robot has arrived when ‖p_i − (p_r + δ_i)‖₂ ≤ this, m").Positive().Default(0.05);
   Schema& d = k.design;

@@ -13,7 +13,7 @@
 // Method: a primal-dual interior-point method with Mehrotra's
 // predictor-corrector on the dense reduced system (I + Mᵀ Z S⁻¹ M) Δu = r
 // (n = 2·agents unknowns; each row adds one 4×4 outer product), factorised
-// by a dense Cholesky in storage reserved by Setup(). Feasibility is what the
+// by an envelope (profile) Cholesky in dense storage reserved by Setup(). Feasibility is what the
 // caller needs exactly, so safety rows are tightened by `margin` (relative)
 // and a point is accepted only when it meets each of them exactly (rows
 // marked tighten = false: to rounding). No allocation and no throw after
@@ -83,7 +83,10 @@ class PairwiseProjector {
 
  private:
   int max_agents_ = 0, max_rows_ = 0;
-  Eigen::MatrixXd h_;  // reduced matrix, then its Cholesky factor (lower)
+  // Reduced matrix, then its Cholesky factor (lower, row-major), and the
+  // first column of each row's envelope.
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> h_;
+  std::vector<int> first_;
   Eigen::VectorXd x_, dx_, rhs_, rd_;
   Eigen::VectorXd s_, z_, b_, rp_, ds_, dz_, w_, rc_, ds_aff_, dz_aff_;
 };
