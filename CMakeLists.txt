@@ -74,6 +74,9 @@ concord_module(design PUBLIC_DEPS concord::models Eigen3::Eigen
                PRIVATE_DEPS PkgConfig::IPOPT NLopt::nlopt Ceres::ceres)
 concord_module(online PUBLIC_DEPS concord::models Eigen3::Eigen
                PRIVATE_DEPS SuiteSparse::CHOLMOD SuiteSparse::LDL SuiteSparse::AMD)
+# Calls between the online library's own functions (the per-step hot path)
+# need not go through the PLT: nothing interposes them.
+target_compile_options(concord_online PRIVATE -fno-semantic-interposition)
 concord_module(problems PUBLIC_DEPS concord::models concord::design concord::online nlohmann_json::nlohmann_json
                PRIVATE_DEPS concord_yaml_cpp Boost::headers)
 target_compile_definitions(concord_problems PRIVATE CONCORD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

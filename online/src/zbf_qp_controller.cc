@@ -80,6 +80,7 @@ Status ZbfQpController::Setup(int num_agents, const ZbfQpOptions& o) {
   rows_a_.assign(capacity, Eigen::Vector2d::Zero());
   rows_b_.assign(capacity, 0.0);
   fell_back_.assign(n, 0);
+  box_only_.assign(n, 0);
   if (o.repair == ZbfRepair::kNeighbourhood) {
     const std::size_t ga = static_cast<std::size_t>(std::min(o.repair_max_agents, num_agents));
     hop_.assign(n, -1);
@@ -127,7 +128,7 @@ double ZbfQpController::PushCapacity(int i, const Eigen::Vector2d& dir,
 double ZbfQpController::Share(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v) const noexcept {
   const ZbfQpOptions& o = options_;
   double share = o.alpha[i] / (o.alpha[i] + o.alpha[j]);  // (6.22)
-  if (o.share_rule == ZbfShareRule::kCapacity && z.distance > 0.0) {
+  if (o.share_rule == ZbfShareRule::kCapacity && z.distance > 0.0 && !(box_only_[i] && box_only_[j])) {
     const Eigen::Vector2d away = z.dp / z.distance;  // pushes i away from j
     const double ci = PushCapacity(i, away, v), cj = PushCapacity(j, -away, v);
     if (ci + cj > 0.0) share = ci / (ci + cj);
@@ -194,6 +195,11 @@ Status ZbfQpController::Step(std::span<const Eigen::Vector2d> p, std::span<const
       }
     }
     return Status::kInvalidInput;
+  }
+  for (int i = 0; i < n_; ++i) {
+    const ZbfQpOptions& o = options_;
+    box_only_[i] = !o.enforce_velocity_limits ||
+                   o.velocity_barrier_gain_per_s * (o.beta[i] - v[i].lpNorm<Eigen::Infinity>()) >= o.alpha[i];
   }
   for (int i = 0; i < n_; ++i) {
     const int rows = AgentRows(i, p, v);

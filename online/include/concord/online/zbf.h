@@ -16,6 +16,7 @@
 // agent with α_j = 0 and v_j = 0, so the robot takes the whole b_ij.
 
 #include <Eigen/Core>
+#include <cmath>
 
 namespace concord::online {
 
@@ -32,9 +33,27 @@ struct ZbfPair {
 // h_ij and b_ij for agents (or agent and obstacle) i, j. `alpha_sum` is
 // α_i + α_j > 0 (m/s²), `distance_offset` is D (m), `gamma` the ZBF gain of
 // κ(h) = γh³ (6.18), `min_gap` (m, > 0) guards the square root. No throw.
-ZbfPair ComputeZbfPair(const Eigen::Vector2d& p_i, const Eigen::Vector2d& v_i, const Eigen::Vector2d& p_j,
-                       const Eigen::Vector2d& v_j, double alpha_sum, double distance_offset, double gamma,
-                       double min_gap = 1e-9) noexcept;
+// Inline: it is the inner loop of every control step.
+inline ZbfPair ComputeZbfPair(const Eigen::Vector2d& p_i, const Eigen::Vector2d& v_i, const Eigen::Vector2d& p_j,
+                              const Eigen::Vector2d& v_j, double alpha_sum, double distance_offset, double gamma,
+                              double min_gap = 1e-9) noexcept {
+  ZbfPair r;
+  r.dp = p_i - p_j;
+  const Eigen::Vector2d dv = v_i - v_j;
+  r.distance = r.dp.norm();
+  double gap = r.distance - distance_offset;
+  if (!(gap > min_gap)) {
+    r.inside_margin = true;
+    gap = min_gap;
+  }
+  const double d = r.distance > min_gap ? r.distance : min_gap;
+  const double root = std::sqrt(2.0 * alpha_sum * gap);
+  const double dvdp = dv.dot(r.dp);
+  r.h = root + dvdp / d;                                                          // (6.15)
+  r.b = gamma * r.h * r.h * r.h * d - (dvdp * dvdp) / (d * d) + dv.squaredNorm()  // (6.21)
+        + alpha_sum * dvdp / root;
+  return r;
+}
 
 // h_ij alone (6.15), NaN inside the unsafe set (‖Δp‖ < D).
 double BarrierValue(const Eigen::Vector2d& p_i, const Eigen::Vector2d& v_i, const Eigen::Vector2d& p_j,

@@ -204,6 +204,10 @@ class ZbfQpController {
   std::vector<Eigen::Vector2d> rows_a_;
   std::vector<double> rows_b_;
   std::vector<unsigned char> fell_back_;
+  // 1 where no velocity barrier can bind agent i this step (k_v(β_i − ‖v_i‖∞)
+  // ≥ α_i): then its push capacity is α_i‖dir‖₁ and a pair of two such agents
+  // gets the (6.22) share without computing capacities.
+  std::vector<unsigned char> box_only_;
   // Repair storage (allocated in Setup()): hop distance and group label per
   // agent, BFS queue, one group's members, local index per agent, rows,
   // multipliers and the group's nominal and repaired inputs.
