@@ -8,6 +8,10 @@ namespace concord::online {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Rows the working-set method keeps before it hands over to the plain
+// incremental order (a bound for the stack array; each added row strictly
+// raises the objective, so the bound is reached only on contrived data).
+constexpr int kMaxWorking = 24;
 
 // Outward normal of box side `side` (0:+x, 1:−x, 2:+y, 3:−y).
 Eigen::Vector2d BoxNormal(int side) {
@@ -29,101 +33,197 @@ struct Point {
   int num_active;
 };
 
-// Exact projection of u_nom onto {u in box : a_kᵀu ≤ b_k + shift·‖a_k‖}.
-// Returns false when the set is empty.
-bool Project(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
-             const Eigen::Vector2d& box, double shift, const DenseQp2dOptions& opt, Point& out) {
+// Right-hand side of row k with the fallback's uniform shift on the
+// normalised row (shift = 0 outside the fallback: no square root).
+inline double Rhs(std::span<const Eigen::Vector2d> a, std::span<const double> b, double shift, int k) {
+  return shift == 0.0 ? b[k] : b[k] + shift * a[k].norm();
+}
+
+// Box-projected nominal point and the box sides it rests on.
+void BoxPoint(const Eigen::Vector2d& u_nom, const Eigen::Vector2d& box, Point& out) {
   out.num_active = 0;
   out.active[0] = out.active[1] = DenseQp2dResult::kNone;
-  Eigen::Vector2d x;
   for (int c = 0; c < 2; ++c) {
     if (u_nom[c] > box[c]) {
-      x[c] = box[c];
+      out.x[c] = box[c];
       out.active[out.num_active++] = -1 - (2 * c);
     } else if (u_nom[c] < -box[c]) {
-      x[c] = -box[c];
+      out.x[c] = -box[c];
       out.active[out.num_active++] = -1 - (2 * c + 1);
     } else {
-      x[c] = u_nom[c];
+      out.x[c] = u_nom[c];
     }
   }
+}
+
+// The one-dimensional step shared by both orders: the minimiser of
+// ½‖u − u_nom‖² on the line a_kᵀu = b_k (shifted) subject to the box and the
+// rows rows(0 … count−1). On the line u(t) = p0 + t·d with p0 the projection
+// of u_nom and d the unit direction, the objective is ½t² + const, so the
+// answer is t = 0 clamped to the interval the other constraints cut out.
+// Returns false when that interval is empty (beyond the tolerance).
+template <class Rows>
+bool SolveOnLine(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
+                 const Eigen::Vector2d& box, double shift, const DenseQp2dOptions& opt, int k, const Rows& rows,
+                 int count, Point& out) {
+  const Eigen::Vector2d& ak = a[k];
+  const double nk2 = ak.squaredNorm();
+  if (nk2 == 0.0) return false;  // 0 ≤ b_k < 0
+  const double bk = Rhs(a, b, shift, k);
+  const double inv_nk = 1.0 / std::sqrt(nk2);
+  const Eigen::Vector2d p0 = u_nom - ((ak.dot(u_nom) - bk) / nk2) * ak;
+  const Eigen::Vector2d d(-ak.y() * inv_nk, ak.x() * inv_nk);
+  double lo = -kInf, hi = kInf;
+  int lo_id = DenseQp2dResult::kNone, hi_id = DenseQp2dResult::kNone;
+  for (int c = 0; c < 2; ++c) {
+    if (std::abs(d[c]) <= opt.parallel_tolerance) {
+      const double excess = std::abs(p0[c]) - box[c];
+      if (excess > opt.empty_interval_tolerance * (1.0 + box[c])) return false;
+      continue;
+    }
+    const double inv = 1.0 / d[c];
+    const double t_plus = (box[c] - p0[c]) * inv;    // side +c
+    const double t_minus = (-box[c] - p0[c]) * inv;  // side −c
+    if (d[c] > 0.0) {
+      if (t_plus < hi) hi = t_plus, hi_id = -1 - 2 * c;
+      if (t_minus > lo) lo = t_minus, lo_id = -1 - (2 * c + 1);
+    } else {
+      if (t_minus < hi) hi = t_minus, hi_id = -1 - (2 * c + 1);
+      if (t_plus > lo) lo = t_plus, lo_id = -1 - 2 * c;
+    }
+  }
+  const double par2 = opt.parallel_tolerance * opt.parallel_tolerance;
+  for (int r = 0; r < count; ++r) {
+    const int j = rows(r);
+    const Eigen::Vector2d& aj = a[j];
+    const double bj = Rhs(a, b, shift, j);
+    const double denom = aj.dot(d);
+    const double ajp0 = aj.dot(p0);
+    const double num = bj - ajp0;
+    // |a_jᵀd| ≤ tol·‖a_j‖, compared in squares (no root).
+    if (denom * denom <= par2 * aj.squaredNorm()) {
+      if (num < -opt.empty_interval_tolerance * (1.0 + std::abs(bj) + std::abs(ajp0))) return false;
+      continue;
+    }
+    const double t = num / denom;
+    if (denom > 0.0) {
+      if (t < hi) hi = t, hi_id = j;
+    } else {
+      if (t > lo) lo = t, lo_id = j;
+    }
+  }
+  double t = 0.0;
+  out.num_active = 1;
+  out.active[0] = k;
+  out.active[1] = DenseQp2dResult::kNone;
+  if (lo > hi) {
+    if (lo - hi > opt.empty_interval_tolerance * (1.0 + std::abs(lo) + std::abs(hi))) return false;
+    t = 0.5 * (lo + hi);
+    out.active[1] = hi_id;
+    out.num_active = 2;
+  } else if (t < lo) {
+    t = lo;
+    out.active[1] = lo_id;
+    out.num_active = 2;
+  } else if (t > hi) {
+    t = hi;
+    out.active[1] = hi_id;
+    out.num_active = 2;
+  }
+  // The box is kept exactly: the clamp only removes rounding of p0 + t·d.
+  out.x = (p0 + t * d).cwiseMax(-box).cwiseMin(box);
+  return true;
+}
+
+// Plain incremental (Seidel) order over all rows: row k, when violated,
+// moves the optimum onto its line with rows 0 … k−1 as constraints. Used when
+// the working set below would outgrow its stack array.
+bool ProjectInOrder(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
+                    const Eigen::Vector2d& box, double shift, const DenseQp2dOptions& opt, Point& out) {
+  BoxPoint(u_nom, box, out);
   const int m = static_cast<int>(a.size());
   for (int k = 0; k < m; ++k) {
-    const Eigen::Vector2d& ak = a[k];
-    const double nk2 = ak.squaredNorm();
-    const double nk = std::sqrt(nk2);
-    const double bk = b[k] + shift * nk;
-    if (ak.dot(x) <= bk) continue;
-    if (nk2 == 0.0) return false;  // 0 ≤ b_k < 0
-    // The new optimum lies on the line a_kᵀu = b_k: u(t) = p0 + t·d.
-    const Eigen::Vector2d p0 = u_nom - ((ak.dot(u_nom) - bk) / nk2) * ak;
-    const Eigen::Vector2d d(-ak.y() / nk, ak.x() / nk);
-    double lo = -kInf, hi = kInf;
-    int lo_id = DenseQp2dResult::kNone, hi_id = DenseQp2dResult::kNone;
-    for (int c = 0; c < 2; ++c) {
-      if (std::abs(d[c]) <= opt.parallel_tolerance) {
-        const double excess = std::abs(p0[c]) - box[c];
-        if (excess > opt.empty_interval_tolerance * (1.0 + box[c])) return false;
-        continue;
-      }
-      const double t_plus = (box[c] - p0[c]) / d[c];    // side +c
-      const double t_minus = (-box[c] - p0[c]) / d[c];  // side −c
-      if (d[c] > 0.0) {
-        if (t_plus < hi) hi = t_plus, hi_id = -1 - 2 * c;
-        if (t_minus > lo) lo = t_minus, lo_id = -1 - (2 * c + 1);
-      } else {
-        if (t_minus < hi) hi = t_minus, hi_id = -1 - (2 * c + 1);
-        if (t_plus > lo) lo = t_plus, lo_id = -1 - 2 * c;
-      }
-    }
-    for (int j = 0; j < k; ++j) {
-      const Eigen::Vector2d& aj = a[j];
-      const double nj = aj.norm();
-      const double bj = b[j] + shift * nj;
-      const double denom = aj.dot(d);
-      const double num = bj - aj.dot(p0);
-      if (std::abs(denom) <= opt.parallel_tolerance * nj) {
-        if (num < -opt.empty_interval_tolerance * (1.0 + std::abs(bj) + std::abs(aj.dot(p0)))) return false;
-        continue;
-      }
-      const double t = num / denom;
-      if (denom > 0.0) {
-        if (t < hi) hi = t, hi_id = j;
-      } else {
-        if (t > lo) lo = t, lo_id = j;
-      }
-    }
-    double t = 0.0;
-    out.num_active = 1;
-    out.active[0] = k;
-    out.active[1] = DenseQp2dResult::kNone;
-    if (lo > hi) {
-      if (lo - hi > opt.empty_interval_tolerance * (1.0 + std::abs(lo) + std::abs(hi))) return false;
-      t = 0.5 * (lo + hi);
-      out.active[1] = hi_id;
-      out.num_active = 2;
-    } else if (t < lo) {
-      t = lo;
-      out.active[1] = lo_id;
-      out.num_active = 2;
-    } else if (t > hi) {
-      t = hi;
-      out.active[1] = hi_id;
-      out.num_active = 2;
-    }
-    // The box is kept exactly: the clamp only removes rounding of p0 + t·d.
-    x = (p0 + t * d).cwiseMax(-box).cwiseMin(box);
+    if (a[k].dot(out.x) <= Rhs(a, b, shift, k)) continue;
+    if (!SolveOnLine(
+            u_nom, a, b, box, shift, opt, k, [](int r) { return r; }, k, out))
+      return false;
   }
-  out.x = x;
   return true;
+}
+
+enum class Outcome { kOptimal, kEmpty, kInvalid };
+
+// Working-set order of the same incremental method: start at the
+// box-projected nominal; while some row is violated, add the most violated
+// one (largest (a_kᵀx − b_k)/‖a_k‖, compared in squares) and move to the
+// optimum on its line subject to the box and the rows added before. Each
+// addition is exact by the same argument as Seidel's (the optimum over the
+// enlarged set lies on the new row's line), each strictly raises the
+// objective, and the loop ends when no row is violated: the point is then the
+// optimum over the rows added, feasible for all, hence optimal. On the ZBF
+// scenes two or three additions suffice, so the work is a few passes of one
+// dot product per row instead of a pass over all earlier rows per violated row.
+// `max_violation` receives max_k (a_kᵀx − b_k) of the last pass (shifted).
+// With `validate`, the first pass also detects non-finite data and zero
+// normals with b_k < 0 (Outcome::kInvalid).
+Outcome Project(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
+                const Eigen::Vector2d& box, double shift, const DenseQp2dOptions& opt, bool validate, Point& out,
+                double& max_violation) {
+  BoxPoint(u_nom, box, out);
+  const int m = static_cast<int>(a.size());
+  int work[kMaxWorking];
+  int nwork = 0;
+  for (bool first = true;; first = false) {
+    // One pass: v_k = a_kᵀx − b_k for every row; among the violated rows
+    // outside the working set the best maximises v²/‖a_k‖² (the squared
+    // distance beyond the line), compared by cross-multiplying. A violated
+    // zero normal (0ᵀu ≤ b_k < 0) is reported through best_n2 = 0.
+    int best = -1;
+    double best_v = 0.0, best_n2 = 1.0, vmax = -kInf, sum = 0.0;
+    bool zero_normal = false;
+    const double x0 = out.x.x(), x1 = out.x.y();
+    for (int k = 0; k < m; ++k) {
+      const double v = a[k].x() * x0 + a[k].y() * x1 - Rhs(a, b, shift, k);
+      vmax = std::max(vmax, v);
+      sum += v;
+      if (!(v > 0.0)) continue;
+      const double n2 = a[k].squaredNorm();
+      if (n2 == 0.0) {
+        zero_normal = true;
+        continue;
+      }
+      if (best >= 0 && v * v * best_n2 <= best_v * best_v * n2) continue;
+      bool in_work = false;  // a working row violated by rounding only
+      for (int w = 0; w < nwork; ++w) in_work = in_work || work[w] == k;
+      if (in_work) continue;
+      best = k, best_v = v, best_n2 = n2;
+    }
+    if (first && validate && (zero_normal || !std::isfinite(sum))) return Outcome::kInvalid;
+    if (zero_normal) return Outcome::kEmpty;  // 0ᵀu ≤ b_k < 0
+    if (best < 0) {
+      max_violation = m > 0 ? vmax : -kInf;
+      return Outcome::kOptimal;
+    }
+    if (nwork == kMaxWorking) {
+      if (!ProjectInOrder(u_nom, a, b, box, shift, opt, out)) return Outcome::kEmpty;
+      max_violation = -kInf;
+      for (int k = 0; k < m; ++k) max_violation = std::max(max_violation, a[k].dot(out.x) - Rhs(a, b, shift, k));
+      return Outcome::kOptimal;
+    }
+    if (!SolveOnLine(
+            u_nom, a, b, box, shift, opt, best, [&](int r) { return work[r]; }, nwork, out))
+      return Outcome::kEmpty;
+    work[nwork++] = best;
+  }
 }
 
 Eigen::Vector2d Normal(std::span<const Eigen::Vector2d> a, int id) { return id >= 0 ? a[id] : BoxNormal(-1 - id); }
 
 // Multipliers of the active constraints and the KKT residual of `p` for the
-// problem with the half-planes shifted by `shift`·‖a_k‖.
+// problem with the half-planes shifted by `shift`·‖a_k‖; `max_shifted` is
+// max_k (a_kᵀx − b_k − shift‖a_k‖) from Project().
 void FillKkt(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
-             const Eigen::Vector2d& box, double shift, const Point& p, DenseQp2dResult& r) {
+             const Eigen::Vector2d& box, double shift, const Point& p, double max_shifted, DenseQp2dResult& r) {
   r.u = p.x;
   r.num_active = p.num_active;
   r.active[0] = p.active[0];
@@ -136,7 +236,7 @@ void FillKkt(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, s
     const Eigen::Vector2d n = Normal(a, p.active[0]);
     const double lambda = g.dot(n) / n.squaredNorm();
     stat = (g - lambda * n).lpNorm<Eigen::Infinity>();
-    dual = std::max(0.0, -lambda) * n.norm();
+    if (lambda < 0.0) dual = -lambda * n.norm();
   } else {
     const Eigen::Vector2d n1 = Normal(a, p.active[0]);
     const Eigen::Vector2d n2 = Normal(a, p.active[1]);
@@ -145,23 +245,33 @@ void FillKkt(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, s
       const double l1 = (g.x() * n2.y() - g.y() * n2.x()) / det;
       const double l2 = (n1.x() * g.y() - n1.y() * g.x()) / det;
       stat = (g - l1 * n1 - l2 * n2).lpNorm<Eigen::Infinity>();
-      dual = std::max(std::max(0.0, -l1) * n1.norm(), std::max(0.0, -l2) * n2.norm());
+      if (l1 < 0.0) dual = -l1 * n1.norm();
+      if (l2 < 0.0) dual = std::max(dual, -l2 * n2.norm());
     } else {
       const double lambda = g.dot(n1) / n1.squaredNorm();
       stat = (g - lambda * n1).lpNorm<Eigen::Infinity>();
-      dual = std::max(0.0, -lambda) * n1.norm();
+      if (lambda < 0.0) dual = -lambda * n1.norm();
     }
   }
-  double viol = 0.0, viol_shifted = 0.0;
-  for (int c = 0; c < 2; ++c) viol = std::max(viol, std::abs(p.x[c]) - box[c]);
-  viol_shifted = viol;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    const double v = a[k].dot(p.x) - b[k];
-    viol = std::max(viol, v);
-    viol_shifted = std::max(viol_shifted, v - shift * a[k].norm());
+  double box_viol = 0.0;
+  for (int c = 0; c < 2; ++c) box_viol = std::max(box_viol, std::abs(p.x[c]) - box[c]);
+  double viol = std::max(box_viol, max_shifted);
+  const double viol_shifted = viol;
+  if (shift != 0.0) {  // the unshifted violation (fallback only)
+    viol = box_viol;
+    for (std::size_t k = 0; k < a.size(); ++k) viol = std::max(viol, a[k].dot(p.x) - b[k]);
   }
   r.max_violation = viol;
   r.kkt_residual = std::max({stat, dual, viol_shifted});
+}
+
+// The exact input check (also run when the fused check in Project() flags a
+// row: a non-finite a_kᵀx − b_k can also come from overflow of finite data).
+bool RowsValid(std::span<const Eigen::Vector2d> a, std::span<const double> b) {
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (!a[k].allFinite() || !std::isfinite(b[k]) || (a[k].squaredNorm() == 0.0 && b[k] < 0.0)) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -171,16 +281,7 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eig
                                const DenseQp2dOptions& options) noexcept {
   DenseQp2dResult r;
   const bool box_ok = box.allFinite() && box.minCoeff() >= 0.0;
-  bool ok = box_ok && u_nom.allFinite() && a.size() == b.size();
-  if (ok) {
-    for (std::size_t k = 0; k < a.size(); ++k) {
-      if (!a[k].allFinite() || !std::isfinite(b[k]) || (a[k].squaredNorm() == 0.0 && b[k] < 0.0)) {
-        ok = false;
-        break;
-      }
-    }
-  }
-  if (!ok) {
+  auto invalid = [&]() {
     r.status = Status::kInvalidInput;
     if (box_ok && u_nom.allFinite()) {
       r.u = u_nom.cwiseMax(-box).cwiseMin(box);
@@ -188,10 +289,18 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eig
       r.u.setZero();
     }
     return r;
-  }
+  };
+  if (!box_ok || !u_nom.allFinite() || a.size() != b.size()) return invalid();
   Point p;
-  if (Project(u_nom, a, b, box, 0.0, options, p)) {
-    FillKkt(u_nom, a, b, box, 0.0, p, r);
+  double max_v = 0.0;
+  Outcome out = Project(u_nom, a, b, box, 0.0, options, /*validate=*/true, p, max_v);
+  if (out == Outcome::kInvalid) {
+    if (!RowsValid(a, b)) return invalid();
+    // Finite data whose products overflowed: solve again without the check.
+    out = Project(u_nom, a, b, box, 0.0, options, /*validate=*/false, p, max_v);
+  }
+  if (out == Outcome::kOptimal) {
+    FillKkt(u_nom, a, b, box, 0.0, p, max_v, r);
     r.status = Status::kSolved;
     return r;
   }
@@ -207,13 +316,14 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eig
   for (int it = 0; it < options.fallback_max_bisections && hi - lo > options.fallback_tolerance * (1.0 + hi); ++it) {
     const double mid = 0.5 * (lo + hi);
     Point trial;
-    if (Project(u_nom, a, b, box, mid, options, trial)) {
+    double v = 0.0;
+    if (Project(u_nom, a, b, box, mid, options, false, trial, v) == Outcome::kOptimal) {
       hi = mid;
     } else {
       lo = mid;
     }
   }
-  if (!Project(u_nom, a, b, box, hi, options, p)) {
+  if (Project(u_nom, a, b, box, hi, options, false, p, max_v) != Outcome::kOptimal) {
     // Cannot happen mathematically (the box is feasible at the initial hi);
     // keep the input safe-by-construction: the box-clamped nominal.
     r.status = Status::kNumericalFailure;
@@ -221,7 +331,7 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eig
     r.fell_back = true;
     return r;
   }
-  FillKkt(u_nom, a, b, box, hi, p, r);
+  FillKkt(u_nom, a, b, box, hi, p, max_v, r);
   r.status = Status::kPrimalInfeasible;
   r.fell_back = true;
   r.slack = hi;

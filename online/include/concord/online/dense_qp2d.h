@@ -7,12 +7,17 @@
 //               |u_x| ≤ box_x, |u_y| ≤ box_y        (‖u‖∞ ≤ α_i in (6.24))
 //
 // The method is the incremental (Seidel-type) algorithm for a projection onto
-// a convex polygon: start from the projection of u_nom onto the box; for each
-// half-plane violated by the current point, the optimum of the constraints seen
-// so far lies on that half-plane's line, where it is the nominal point's
-// projection clamped to an interval cut by the box and the earlier half-planes
-// (a one-dimensional problem solved exactly). Every step is closed form, so the
-// answer is optimal to rounding; O(m²) worst case, no allocation, no throw.
+// a convex polygon, in a working-set order: start from the projection of
+// u_nom onto the box; while some half-plane is violated by the current point,
+// add the most violated one (distance to its line) to the working set — the
+// optimum of the enlarged set lies on that half-plane's line, where it is the
+// nominal point's projection clamped to an interval cut by the box and the
+// earlier working rows (a one-dimensional problem solved exactly). The loop
+// ends when no row is violated; on the ZBF scenes after two or three
+// additions, so a solve costs a few passes of one dot product per row. Every
+// step is closed form, so the answer is optimal to rounding; O(m²) worst case
+// (past 24 working rows it continues in plain index order), no allocation, no
+// throw.
 //
 // When the half-planes and the box have no common point the solver falls back
 // (documented, never silent) to the minimal-slack relaxation with the box kept
