@@ -19,8 +19,19 @@ int main(int argc, char** argv) {
   std::vector<int> sizes;
   bool run_cvxopt = true;
   int steps = 20;
+  online::SparseQpOptions opt;
   for (int k = 1; k < argc; ++k) {
-    if (std::string(argv[k]) == "--no-cvxopt") {
+    if (std::string(argv[k]) == "--supernodal") {
+      opt.supernodal_factorization = true;
+    } else if (std::string(argv[k]) == "--simplicial") {
+      opt.supernodal_factorization = false;
+    } else if (std::string(argv[k]) == "--metis") {
+      opt.ordering = online::SparseQpOptions::Ordering::kMetis;
+    } else if (std::string(argv[k]) == "--amd") {
+      opt.ordering = online::SparseQpOptions::Ordering::kAmd;
+    } else if (std::string(argv[k]) == "--centering-floor" && k + 1 < argc) {
+      opt.centering_floor = std::atof(argv[++k]);
+    } else if (std::string(argv[k]) == "--no-cvxopt") {
       run_cvxopt = false;
     } else if (std::string(argv[k]) == "--steps" && k + 1 < argc) {
       steps = std::atoi(argv[++k]);
@@ -41,11 +52,12 @@ int main(int argc, char** argv) {
     bench::Scene s = bench::MakeScene(n, 11);
     online::ZbfQpController ctrl;
     if (ctrl.Setup(n, bench::SceneOptions(n)) != Status::kSolved) return 1;
-    online::SparseQpSolver solver;
+    online::SparseQpSolver solver(opt);
     online::SparseQpResult prev;
+    Eigen::SparseMatrix<double> prev_a;
     std::vector<double> warm_ms;
     std::vector<int> warm_it;
-    int reused = 0, not_solved = 0;
+    int reused = 0, order_reused = 0, not_solved = 0;
     double cold_ms = 0.0, cold_setup_ms = 0.0, cold_it = 0;
     std::size_t rows0 = 0;
     double fnnz = 0.0;
@@ -56,7 +68,7 @@ int main(int argc, char** argv) {
       if (!ctrl.AssembleCentralized(s.p, s.v, s.u_nom, qp)) return 1;
       online::SparseQpResult r;
       if (k == 0) {
-        online::SparseQpSolver cold;
+        online::SparseQpSolver cold(opt);
         r = cold.Solve(qp);
         cold_ms = r.solve_time_s * 1e3;
         cold_setup_ms = r.setup_time_s * 1e3;
@@ -69,15 +81,18 @@ int main(int argc, char** argv) {
         bench::WriteMmqp(qp, f, "zbf_centralized_n" + std::to_string(n));
         exported.push_back({n, f, r.objective, cold_ms * 1e-3});
       } else {
-        online::SparseQpWarmStart w{prev.x, prev.y};
-        if (w.y.size() != qp.A.rows()) w.y = Eigen::VectorXd::Zero(qp.A.rows());  // rows changed: primal only
+        // Rows come and go with the neighbour pairs: multipliers carried by
+        // row pattern (online::CarryRowMultipliers).
+        online::SparseQpWarmStart w{prev.x, online::CarryRowMultipliers(prev_a, prev.y, qp.A)};
         r = solver.Solve(qp, &w);
         warm_ms.push_back(r.solve_time_s * 1e3);
         warm_it.push_back(r.iterations);
         reused += r.analysis_reused;
+        order_reused += r.ordering_reused;
       }
       if (r.status != Status::kSolved) ++not_solved;
       prev = r;
+      prev_a = qp.A;
       for (int i = 0; i < n; ++i) u[i] = r.x.segment<2>(2 * i);
       bench::Advance(s, u);
     }
@@ -88,9 +103,9 @@ int main(int argc, char** argv) {
     wi /= warm_it.size();
     std::printf(
         "centralized ZBF-QP N = %d (%d vars, %zu rows, factor nnz %.0f): cold %.3f ms (%d it, setup %.3f ms); "
-        "warm mean %.3f ms, p99 %.3f ms, %.1f it, analysis reused %d/%d; not kSolved %d\n",
+        "warm mean %.3f ms, p99 %.3f ms, %.1f it, analysis reused %d/%d, ordering reused %d/%d; not kSolved %d\n",
         n, 2 * n, rows0, fnnz, cold_ms, static_cast<int>(cold_it), cold_setup_ms, wm, bench::Percentile(warm_ms, 0.99),
-        wi, reused, steps, not_solved);
+        wi, reused, steps, order_reused, steps, not_solved);
     std::fflush(stdout);
   }
   if (!run_cvxopt) return 0;

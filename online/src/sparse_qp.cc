@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <unordered_map>
 
 #include "internal/cholmod_factor.h"
 
@@ -59,6 +61,52 @@ std::string SparseQpResult::Summary() const {
                 std::string(StatusName(status)).c_str(), objective, iterations, primal_residual, dual_residual, gap,
                 solve_time_s, setup_time_s, analysis_reused ? ", analysis reused" : "");
   return buf;
+}
+
+Eigen::VectorXd CarryRowMultipliers(const Eigen::SparseMatrix<double>& a_prev, const Eigen::VectorXd& y_prev,
+                                    const Eigen::SparseMatrix<double>& a_new) {
+  const RowMajorSparse P = a_prev, N = a_new;
+  auto key = [](const RowMajorSparse& M, int r) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (RowMajorSparse::InnerIterator it(M, r); it; ++it)
+      h = (h ^ static_cast<std::uint64_t>(it.col())) * 1099511628211ull;
+    return h;
+  };
+  auto same = [&](int rp, int rn) {
+    RowMajorSparse::InnerIterator ip(P, rp), in(N, rn);
+    for (; ip && in; ++ip, ++in)
+      if (ip.col() != in.col()) return false;
+    return !ip && !in;
+  };
+  const int mp = static_cast<int>(P.rows()), mn = static_cast<int>(N.rows());
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(mn);
+  if (y_prev.size() != mp || P.cols() != N.cols()) return y;
+  // Chains of previous rows per pattern hash, in row order.
+  std::unordered_map<std::uint64_t, int> head;
+  head.reserve(2 * mp);
+  std::vector<int> next(mp, -1), tail_of(mp, -1);
+  std::vector<char> used(mp, 0);
+  for (int r = 0; r < mp; ++r) {
+    auto [it, inserted] = head.emplace(key(P, r), r);
+    if (inserted) {
+      tail_of[r] = r;
+    } else {
+      next[tail_of[it->second]] = r;
+      tail_of[it->second] = r;
+    }
+  }
+  for (int r = 0; r < mn; ++r) {
+    const auto it = head.find(key(N, r));
+    if (it == head.end()) continue;
+    for (int c = it->second; c >= 0; c = next[c]) {
+      if (!used[c] && same(c, r)) {
+        used[c] = 1;
+        y[r] = y_prev[c];
+        break;
+      }
+    }
+  }
+  return y;
 }
 
 SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWarmStart* warm) {
@@ -217,7 +265,8 @@ SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWa
           st->plan_b.push_back(c);
         }
     s_ = std::move(st);
-    if (!factor_->Analyze(nk, s_->k_ptr, s_->k_ind, mE > 0, o.supernodal_factorization)) {
+    if (!factor_->Analyze(nk, s_->k_ptr, s_->k_ind, mE > 0, o.supernodal_factorization, static_cast<int>(o.ordering),
+                          o.reuse_ordering)) {
       s_.reset();
       res.status = Status::kNumericalFailure;
       res.message = "CHOLMOD symbolic analysis failed";
@@ -225,6 +274,7 @@ SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWa
       return res;
     }
     res.setup_time_s = Seconds(t_setup);
+    res.ordering_reused = factor_->ordering_reused();
   }
   res.analysis_reused = reuse;
   const Structure& st = *s_;
@@ -246,7 +296,13 @@ SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWa
     for (int j = 0; j < n; ++j) kv[st.diag_map[j]] += rho;
     for (int j = n; j < nk; ++j) kv[st.diag_map[j]] -= delta;
   };
+  // Each factorisation starts from the configured regularisation; a failed
+  // one (a pivot lost to rounding when z/s spans many decades) retries with
+  // ρ, δ ×100 for that iteration only. (Keeping the raised ρ for the rest of
+  // the solve, as before, ruined every later direction: seen on the N = 5000
+  // bench scene, where ρ reached 1e14 and the dual residual never recovered.)
   auto factorize = [&]() {
+    rho = o.primal_regularization, delta = o.dual_regularization;
     for (int attempt = 0; attempt < 8; ++attempt) {
       assemble();
       if (factor_->Factorize()) return true;
@@ -390,6 +446,11 @@ SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWa
       const double a_aff = std::min(StepToBoundary(s, ds), StepToBoundary(z, dz));
       const double mu_aff = (s + a_aff * ds).dot(z + a_aff * dz) / mG;
       sigma = std::pow(std::max(0.0, mu_aff) / mu, 3);
+      // Do not aim far below the gap the stopping test needs: a smaller μ only
+      // widens the spread of z/s (the reduced matrix gets entries ~1/μ) and
+      // costs accuracy of the dual residual without need.
+      const double mu_floor = o.centering_floor * o.tolerance * (1.0 + std::abs(obj)) / mG;
+      sigma = std::min(1.0, std::max(sigma, mu_floor / mu));
       r_sz = s.cwiseProduct(z) + ds.cwiseProduct(dz) - Eigen::VectorXd::Constant(mG, sigma * mu);
       if (!direction(r_sz)) {
         res.message = "linear solve failed";

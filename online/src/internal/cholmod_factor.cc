@@ -34,9 +34,11 @@ void CholmodFactor::Release() {
 }
 
 bool CholmodFactor::Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_ind, bool quasidefinite,
-                            bool supernodal) {
+                            bool supernodal, int ordering, bool reuse_ordering) {
   supernodal_ = supernodal;
+  const bool given = reuse_ordering && factor_ != nullptr && n_ == n && static_cast<int>(perm_.size()) == n;
   Release();
+  ordering_reused_ = false;
   if (n <= 0 || static_cast<int>(col_ptr.size()) != n + 1) return false;
   const std::size_t nnz = static_cast<std::size_t>(col_ptr[n]);
   matrix_ = cholmod_allocate_sparse(n, n, nnz, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL, common_);
@@ -49,16 +51,30 @@ bool CholmodFactor::Analyze(int n, const std::vector<int>& col_ptr, const std::v
   // only in simplicial form; definite ones take CHOLMOD's automatic choice.
   common_->supernodal = (quasidefinite || !supernodal_) ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
   common_->final_ll = quasidefinite ? 0 : 1;
-  // Ordering: AMD only (METIS trials cost more analysis time than they save
-  // on the ZBF-QP patterns measured in bench/qp_centralized.cc).
-  common_->nmethods = 1;
-  common_->method[0].ordering = CHOLMOD_AMD;
+  // Ordering (SparseQpOptions::ordering): AMD, METIS or both.
+  if (ordering == 2) {
+    common_->nmethods = 2;
+    common_->method[0].ordering = CHOLMOD_AMD;
+    common_->method[1].ordering = CHOLMOD_METIS;
+  } else {
+    common_->nmethods = 1;
+    common_->method[0].ordering = ordering == 1 ? CHOLMOD_METIS : CHOLMOD_AMD;
+  }
   common_->postorder = 1;
-  factor_ = cholmod_analyze(matrix_, common_);
+  if (given) {
+    common_->nmethods = 1;
+    common_->method[0].ordering = CHOLMOD_GIVEN;
+    factor_ = cholmod_analyze_p(matrix_, perm_.data(), nullptr, 0, common_);
+  } else {
+    factor_ = cholmod_analyze(matrix_, common_);
+  }
   if (factor_ == nullptr || common_->status < CHOLMOD_OK) {
     Release();
+    perm_.clear();
     return false;
   }
+  ordering_reused_ = given;
+  perm_.assign(static_cast<const int*>(factor_->Perm), static_cast<const int*>(factor_->Perm) + n);
   rhs_ = cholmod_allocate_dense(n, 1, n, CHOLMOD_REAL, common_);
   n_ = n;
   return rhs_ != nullptr;

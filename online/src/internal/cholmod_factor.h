@@ -33,8 +33,16 @@ class CholmodFactor {
   // CHOLMOD fails (out of memory, bad pattern).
   // `supernodal` allows CHOLMOD's supernodal LLᵀ (BLAS-3) for definite
   // matrices; otherwise the simplicial form is used.
+  // `ordering`: 0 AMD, 1 METIS nested dissection, 2 both (CHOLMOD keeps the
+  // one with the smaller factor; the analysis costs both).
+  // `reuse_ordering`: when the previous analysis had the same n, keep its
+  // fill-reducing permutation (CHOLMOD_GIVEN) and redo only the symbolic
+  // factorisation for the new pattern — for patterns that change a little
+  // from one call to the next (neighbour pairs of the ZBF-QP).
   bool Analyze(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_ind, bool quasidefinite,
-               bool supernodal = false);
+               bool supernodal = false, int ordering = 0, bool reuse_ordering = false);
+  // Whether the last Analyze() reused the previous ordering.
+  bool ordering_reused() const { return ordering_reused_; }
 
   // Numerical values of the upper triangle, in the order of row_ind; write
   // them, then call Factorize().
@@ -63,6 +71,8 @@ class CholmodFactor {
   cholmod_dense_struct* work_y_ = nullptr;
   cholmod_dense_struct* work_e_ = nullptr;
   int n_ = 0;
+  std::vector<int> perm_;  // ordering of the last analysis
+  bool ordering_reused_ = false;
   bool quasidefinite_ = false;
   bool supernodal_ = false;
 };

@@ -62,6 +62,18 @@ struct SparseQpOptions {
   // default: on the ZBF-QP patterns (bench/qp_centralized.cc) the simplicial
   // factorisation was about 2× faster on this machine.
   bool supernodal_factorization = false;
+  // Fill-reducing ordering of the reduced system.
+  enum class Ordering { kAmd, kMetis, kBest };
+  Ordering ordering = Ordering::kAmd;
+  // When the pattern changes but the number of variables and equality rows
+  // does not, keep the previous fill-reducing ordering and redo only the
+  // symbolic factorisation (cheaper than a new AMD/METIS ordering; the factor
+  // may fill a little more).
+  bool reuse_ordering = true;
+  // The centring target σμ is kept at or above this times the mean
+  // complementarity the gap test needs, tolerance·(1 + |objective|)/m_G
+  // (dimensionless).
+  double centering_floor = 0.1;
   // Fraction of the step to the boundary of s ≥ 0, z ≥ 0 taken each iteration.
   double step_fraction = 0.99;
   // Declare primal (dual) infeasibility when a certificate with relative
@@ -79,6 +91,15 @@ struct SparseQpWarmStart {
   Eigen::VectorXd y;
 };
 
+// Row multipliers of a previous solution carried over to a new problem whose
+// rows may have changed (the ZBF-QP gains and loses neighbour pairs from step
+// to step): a row of `a_new` takes the multiplier of the row of `a_prev`
+// with the same column pattern (sorted column indices; the k-th such row of
+// a_new the k-th of a_prev), 0 when there is none. Returns a_new.rows()
+// values; y_prev must have a_prev.rows().
+Eigen::VectorXd CarryRowMultipliers(const Eigen::SparseMatrix<double>& a_prev, const Eigen::VectorXd& y_prev,
+                                    const Eigen::SparseMatrix<double>& a_new);
+
 struct SparseQpResult {
   Status status = Status::kNumericalFailure;
   Eigen::VectorXd x;  // n
@@ -93,6 +114,7 @@ struct SparseQpResult {
   double setup_time_s = 0.0;     // pattern and symbolic analysis (0 when reused)
   double solve_time_s = 0.0;
   bool analysis_reused = false;
+  bool ordering_reused = false;  // new symbolic analysis with the previous ordering
   double factor_nonzeros = 0.0;
   std::string message;
   std::string Summary() const;
