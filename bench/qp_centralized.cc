@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
       opt.supernodal_factorization = false;
     } else if (std::string(argv[k]) == "--metis") {
       opt.ordering = online::SparseQpOptions::Ordering::kMetis;
+    } else if (std::string(argv[k]) == "--auto-ordering") {
+      opt.ordering = online::SparseQpOptions::Ordering::kAuto;
     } else if (std::string(argv[k]) == "--amd") {
       opt.ordering = online::SparseQpOptions::Ordering::kAmd;
     } else if (std::string(argv[k]) == "--centering-floor" && k + 1 < argc) {
@@ -55,7 +57,8 @@ int main(int argc, char** argv) {
     online::SparseQpSolver solver(opt);
     online::SparseQpResult prev;
     Eigen::SparseMatrix<double> prev_a;
-    std::vector<double> warm_ms;
+    std::vector<double> warm_ms, warm_cpu_ms;
+    double cold_cpu_ms = 0.0;
     std::vector<int> warm_it;
     int reused = 0, order_reused = 0, not_solved = 0;
     double cold_ms = 0.0, cold_setup_ms = 0.0, cold_it = 0;
@@ -69,7 +72,9 @@ int main(int argc, char** argv) {
       online::SparseQpResult r;
       if (k == 0) {
         online::SparseQpSolver cold(opt);
+        const double c0 = bench::CpuNow();
         r = cold.Solve(qp);
+        cold_cpu_ms = (bench::CpuNow() - c0) * 1e3;
         cold_ms = r.solve_time_s * 1e3;
         cold_setup_ms = r.setup_time_s * 1e3;
         cold_it = r.iterations;
@@ -84,7 +89,9 @@ int main(int argc, char** argv) {
         // Rows come and go with the neighbour pairs: multipliers carried by
         // row pattern (online::CarryRowMultipliers).
         online::SparseQpWarmStart w{prev.x, online::CarryRowMultipliers(prev_a, prev.y, qp.A)};
+        const double c0 = bench::CpuNow();
         r = solver.Solve(qp, &w);
+        warm_cpu_ms.push_back((bench::CpuNow() - c0) * 1e3);
         warm_ms.push_back(r.solve_time_s * 1e3);
         warm_it.push_back(r.iterations);
         reused += r.analysis_reused;
@@ -96,16 +103,19 @@ int main(int argc, char** argv) {
       for (int i = 0; i < n; ++i) u[i] = r.x.segment<2>(2 * i);
       bench::Advance(s, u);
     }
-    double wm = 0.0, wi = 0.0;
+    double wm = 0.0, wi = 0.0, wc = 0.0;
     for (double t : warm_ms) wm += t;
+    for (double t : warm_cpu_ms) wc += t;
     for (int t : warm_it) wi += t;
-    wm /= warm_ms.size();
-    wi /= warm_it.size();
+    const double nw = std::max<std::size_t>(1, warm_ms.size());
+    wm /= nw, wc /= nw, wi /= nw;
     std::printf(
-        "centralized ZBF-QP N = %d (%d vars, %zu rows, factor nnz %.0f): cold %.3f ms (%d it, setup %.3f ms); "
-        "warm mean %.3f ms, p99 %.3f ms, %.1f it, analysis reused %d/%d, ordering reused %d/%d; not kSolved %d\n",
-        n, 2 * n, rows0, fnnz, cold_ms, static_cast<int>(cold_it), cold_setup_ms, wm, bench::Percentile(warm_ms, 0.99),
-        wi, reused, steps, order_reused, steps, not_solved);
+        "centralized ZBF-QP N = %d (%d vars, %zu rows, factor nnz %.0f): cold %.1f ms wall, %.1f ms CPU (%d it, setup "
+        "%.1f ms); warm mean %.1f ms wall (p99 %.1f), %.1f ms CPU (p99 %.1f), %.1f it, analysis reused %d/%d, ordering "
+        "reused %d/%d; not kSolved %d\n",
+        n, 2 * n, rows0, fnnz, cold_ms, cold_cpu_ms, static_cast<int>(cold_it), cold_setup_ms, wm,
+        bench::Percentile(warm_ms, 0.99), wc, bench::Percentile(warm_cpu_ms, 0.99), wi, reused, steps, order_reused,
+        steps, not_solved);
     std::fflush(stdout);
   }
   if (!run_cvxopt) return 0;

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <random>
 #include <string>
@@ -90,6 +91,14 @@ inline double Percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
   const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
   return v[k];
+}
+
+// CPU time of the whole process (all threads), seconds: on a shared machine
+// it is far less disturbed by other processes than the wall clock.
+inline double CpuNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
 inline double Now() {

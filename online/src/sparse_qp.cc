@@ -31,6 +31,20 @@ double StepToBoundary(const Eigen::VectorXd& v, const Eigen::VectorXd& dv) {
   return alpha;
 }
 
+// CholmodFactor's ordering code: 0 AMD, 1 METIS, 2 both.
+int OrderingCode(const SparseQpOptions& o, int columns) {
+  switch (o.ordering) {
+    case SparseQpOptions::Ordering::kAmd:
+      return 0;
+    case SparseQpOptions::Ordering::kMetis:
+      return 1;
+    case SparseQpOptions::Ordering::kBest:
+      return 2;
+    default:
+      return columns >= o.metis_min_size ? 1 : 0;
+  }
+}
+
 enum RowKind : signed char { kFree = 0, kEquality = 1, kUpper = 2, kLower = 3, kBoth = 4 };
 
 }  // namespace
@@ -265,7 +279,7 @@ SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWa
           st->plan_b.push_back(c);
         }
     s_ = std::move(st);
-    if (!factor_->Analyze(nk, s_->k_ptr, s_->k_ind, mE > 0, o.supernodal_factorization, static_cast<int>(o.ordering),
+    if (!factor_->Analyze(nk, s_->k_ptr, s_->k_ind, mE > 0, o.supernodal_factorization, OrderingCode(o, nk),
                           o.reuse_ordering)) {
       s_.reset();
       res.status = Status::kNumericalFailure;

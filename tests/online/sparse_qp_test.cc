@@ -177,6 +177,95 @@ TEST(SparseQp, StackedSeparableQpsMatchDenseSolver) {
   EXPECT_LE((r2.x - r.x).lpNorm<Eigen::Infinity>(), 1e-7);
 }
 
+TEST(SparseQp, CarryRowMultipliersMatchesRowsByPattern) {
+  // Previous rows: {0,1}, {2,3}, {0,1} (a second row with that pattern), {1}.
+  Eigen::SparseMatrix<double> a_prev(4, 4), a_new(4, 4);
+  std::vector<Eigen::Triplet<double>> t = {{0, 0, 1.0},  {0, 1, 2.0}, {1, 2, 1.0}, {1, 3, 1.0},
+                                           {2, 0, -1.0}, {2, 1, 0.5}, {3, 1, 1.0}};
+  a_prev.setFromTriplets(t.begin(), t.end());
+  // New rows: {2,3}, {0,1}, {0,2} (new), {0,1}; row {1} is gone.
+  t = {{0, 2, 3.0}, {0, 3, 1.0}, {1, 0, 1.0}, {1, 1, 1.0}, {2, 0, 1.0}, {2, 2, 1.0}, {3, 0, 2.0}, {3, 1, 2.0}};
+  a_new.setFromTriplets(t.begin(), t.end());
+  const Eigen::VectorXd y_prev = (Eigen::VectorXd(4) << 10.0, 20.0, 30.0, 40.0).finished();
+  const Eigen::VectorXd y = CarryRowMultipliers(a_prev, y_prev, a_new);
+  ASSERT_EQ(y.size(), 4);
+  EXPECT_EQ(y[0], 20.0);
+  EXPECT_EQ(y[1], 10.0);  // first {0,1} row to the first
+  EXPECT_EQ(y[2], 0.0);   // no such row before
+  EXPECT_EQ(y[3], 30.0);  // second to the second
+}
+
+// A chain of agents coupled by pair rows like the centralized ZBF-QP, whose
+// pair set changes from one solve to the next: the persistent solver (ordering
+// reused, METIS or AMD, warm start carried by CarryRowMultipliers) must agree
+// with a fresh solver per problem (its own ordering, cold start).
+TEST(SparseQp, ChangingPatternsWithReusedOrderingAgreeWithFreshSolves) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const int N = 60;
+  for (const auto ordering : {SparseQpOptions::Ordering::kAmd, SparseQpOptions::Ordering::kMetis}) {
+    SparseQpOptions opt;
+    opt.ordering = ordering;
+    SparseQpSolver persistent(opt);
+    SparseQpResult prev;
+    Eigen::SparseMatrix<double> prev_a;
+    int reused = 0;
+    for (int step = 0; step < 6; ++step) {
+      SparseQpProblem p;
+      p.P.resize(2 * N, 2 * N);
+      p.P.setIdentity();
+      p.q.resize(2 * N);
+      for (int k = 0; k < 2 * N; ++k) p.q[k] = 2 * u01(rng) - 1;
+      std::vector<Eigen::Triplet<double>> t;
+      std::vector<double> l, u;
+      int row = 0;
+      for (int i = 0; i + 1 < N; ++i) {
+        for (int j = i + 1; j < std::min(N, i + 4); ++j) {
+          if (u01(rng) < 0.3) continue;  // this pair is out of range this step
+          const double ang = 2 * M_PI * u01(rng);
+          const Eigen::Vector2d d(std::cos(ang), std::sin(ang));
+          t.emplace_back(row, 2 * i, -d.x());
+          t.emplace_back(row, 2 * i + 1, -d.y());
+          t.emplace_back(row, 2 * j, d.x());
+          t.emplace_back(row, 2 * j + 1, d.y());
+          l.push_back(-std::numeric_limits<double>::infinity());
+          u.push_back(0.05 + 0.2 * u01(rng));
+          ++row;
+        }
+      }
+      for (int k = 0; k < 2 * N; ++k) {
+        t.emplace_back(row++, k, 1.0);
+        l.push_back(-1.0);
+        u.push_back(1.0);
+      }
+      p.A.resize(row, 2 * N);
+      p.A.setFromTriplets(t.begin(), t.end());
+      p.l = Eigen::Map<Eigen::VectorXd>(l.data(), row);
+      p.u = Eigen::Map<Eigen::VectorXd>(u.data(), row);
+      SparseQpSolver fresh;
+      const SparseQpResult ref = fresh.Solve(p);
+      ASSERT_EQ(ref.status, Status::kSolved) << ref.Summary();
+      SparseQpResult r;
+      if (step == 0) {
+        r = persistent.Solve(p);
+      } else {
+        const SparseQpWarmStart w{prev.x, CarryRowMultipliers(prev_a, prev.y, p.A)};
+        r = persistent.Solve(p, &w);
+        reused += r.ordering_reused;
+      }
+      ASSERT_EQ(r.status, Status::kSolved) << r.Summary();
+      EXPECT_LE(std::abs(r.objective - ref.objective), 1e-8 * (1.0 + std::abs(ref.objective))) << "step " << step;
+      // P = I: each point within a gap ε of the optimum is within √(2ε) of it
+      // (ε ≈ tolerance·(1 + |f|) = 1e-9·(1 + |f|)), so the two agree to ~1e-4.
+      EXPECT_LE((r.x - ref.x).norm(), 2.0 * std::sqrt(2e-9 * (1.0 + std::abs(ref.objective)))) << "step " << step;
+      EXPECT_LE(r.primal_residual, 1e-8);
+      prev = r;
+      prev_a = p.A;
+    }
+    EXPECT_EQ(reused, 5);  // every later step changed the pattern and kept the ordering
+  }
+}
+
 TEST(SparseQp, DetectsPrimalInfeasibility) {
   // x ≥ 1 and x ≤ −1.
   SparseQpProblem p;

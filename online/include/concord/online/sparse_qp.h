@@ -58,13 +58,19 @@ struct SparseQpOptions {
   // halve it (refinement has reached the rounding level).
   int max_refinement_steps = 20;
   double refinement_tolerance = 1e-14;
-  // Allow CHOLMOD's supernodal LLᵀ when there are no equality rows. Off by
-  // default: on the ZBF-QP patterns (bench/qp_centralized.cc) the simplicial
-  // factorisation was about 2× faster on this machine.
-  bool supernodal_factorization = false;
-  // Fill-reducing ordering of the reduced system.
-  enum class Ordering { kAmd, kMetis, kBest };
-  Ordering ordering = Ordering::kAmd;
+  // Allow CHOLMOD's supernodal LLᵀ when there are no equality rows (CHOLMOD
+  // then picks supernodal or simplicial by the flop count per factor entry).
+  // On the bench scene (bench/qp_centralized.cc, CPU time, OMP_THREAD_LIMIT=1)
+  // supernodal took 84 ms per warm step at N = 1000 against 135 ms
+  // simplicial; at N = 100 both were alike.
+  bool supernodal_factorization = true;
+  // Fill-reducing ordering of the reduced system; kAuto: METIS nested
+  // dissection from `metis_min_size` columns on, AMD below (N = 5000 bench
+  // scene: factor 1.46e6 entries with METIS, 1.68e6 with AMD; N ≤ 1000: AMD
+  // as good and cheaper to compute).
+  enum class Ordering { kAmd, kMetis, kBest, kAuto };
+  Ordering ordering = Ordering::kAuto;
+  int metis_min_size = 5000;
   // When the pattern changes but the number of variables and equality rows
   // does not, keep the previous fill-reducing ordering and redo only the
   // symbolic factorisation (cheaper than a new AMD/METIS ordering; the factor
