@@ -1,12 +1,21 @@
 // The centralized ZBF-QP (6.19)–(6.21) over all 2N inputs on the fixed scene
 // of issue 6, N = 10, 100, 1000, 5000: cold (fresh solver: pattern, CHOLMOD
 // analysis, factorisations) and warm along 20 steps (same solver, previous
-// solution as start, analysis reused while the neighbour pairs do not
-// change; `--steps K` for another number of steps), tolerance 1e-9 relative (SparseQpOptions::tolerance). The scene
+// solution as start with the row multipliers carried by row pattern,
+// online::CarryRowMultipliers; analysis reused while the neighbour pairs do
+// not change, else the previous ordering; `--steps K` for another number of
+// steps), tolerance 1e-9 relative (SparseQpOptions::tolerance). The scene
 // moves with the centralized solution applied (zero-order hold, 0.01 s).
+// Times: wall clock (SparseQpResult::solve_time_s) and process CPU time (on
+// a shared machine the CPU time is the steadier figure). CHOLMOD 3's
+// supernodal factorisation asks OpenMP for a fixed team of threads; on a
+// loaded 2-core machine run with OMP_THREAD_LIMIT=1, else the spinning
+// threads cost more than they give.
+// Flags: --amd/--metis/--auto-ordering, --supernodal/--simplicial,
+// --centering-floor X, --warm-margin X, --no-cvxopt.
 // The step-0 QPs are exported and solved by cvxopt's solvers.qp
-// (bench/qp_cvxopt.py) in the same run, with time ratios and objective
-// differences printed.
+// (bench/qp_cvxopt.py) in the same run, with time ratios (cvxopt's wall time
+// over ours) and objective differences printed.
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -33,6 +42,8 @@ int main(int argc, char** argv) {
       opt.ordering = online::SparseQpOptions::Ordering::kAmd;
     } else if (std::string(argv[k]) == "--centering-floor" && k + 1 < argc) {
       opt.centering_floor = std::atof(argv[++k]);
+    } else if (std::string(argv[k]) == "--warm-margin" && k + 1 < argc) {
+      opt.warm_start_interior_margin = std::atof(argv[++k]);
     } else if (std::string(argv[k]) == "--no-cvxopt") {
       run_cvxopt = false;
     } else if (std::string(argv[k]) == "--steps" && k + 1 < argc) {
@@ -58,7 +69,7 @@ int main(int argc, char** argv) {
     online::SparseQpResult prev;
     Eigen::SparseMatrix<double> prev_a;
     std::vector<double> warm_ms, warm_cpu_ms;
-    double cold_cpu_ms = 0.0;
+    double cold_cpu_ms = 0.0, warm_setup_ms = 0.0;
     std::vector<int> warm_it;
     int reused = 0, order_reused = 0, not_solved = 0;
     double cold_ms = 0.0, cold_setup_ms = 0.0, cold_it = 0;
@@ -93,6 +104,7 @@ int main(int argc, char** argv) {
         r = solver.Solve(qp, &w);
         warm_cpu_ms.push_back((bench::CpuNow() - c0) * 1e3);
         warm_ms.push_back(r.solve_time_s * 1e3);
+        warm_setup_ms += r.setup_time_s * 1e3;
         warm_it.push_back(r.iterations);
         reused += r.analysis_reused;
         order_reused += r.ordering_reused;
@@ -111,11 +123,12 @@ int main(int argc, char** argv) {
     wm /= nw, wc /= nw, wi /= nw;
     std::printf(
         "centralized ZBF-QP N = %d (%d vars, %zu rows, factor nnz %.0f): cold %.1f ms wall, %.1f ms CPU (%d it, setup "
-        "%.1f ms); warm mean %.1f ms wall (p99 %.1f), %.1f ms CPU (p99 %.1f), %.1f it, analysis reused %d/%d, ordering "
-        "reused %d/%d; not kSolved %d\n",
+        "%.1f ms); warm mean %.1f ms wall (p99 %.1f), %.1f ms CPU (p99 %.1f), %.1f it, setup %.1f ms wall, analysis "
+        "reused %d/%d, "
+        "ordering reused %d/%d; not kSolved %d\n",
         n, 2 * n, rows0, fnnz, cold_ms, cold_cpu_ms, static_cast<int>(cold_it), cold_setup_ms, wm,
-        bench::Percentile(warm_ms, 0.99), wc, bench::Percentile(warm_cpu_ms, 0.99), wi, reused, steps, order_reused,
-        steps, not_solved);
+        bench::Percentile(warm_ms, 0.99), wc, bench::Percentile(warm_cpu_ms, 0.99), wi, warm_setup_ms / nw, reused,
+        steps, order_reused, steps, not_solved);
     std::fflush(stdout);
   }
   if (!run_cvxopt) return 0;
