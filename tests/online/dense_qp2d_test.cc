@@ -156,6 +156,26 @@ TEST(DenseQp2d, MatchesEnumerationOnRandomQps) {
   EXPECT_GT(checked_slack, 300);
 }
 
+// Up to 60 rows (the solver keeps at most 24 working rows before it
+// continues in index order): same reference, fewer trials (enumeration is O(m³)).
+TEST(DenseQp2d, MatchesEnumerationWithManyRows) {
+  std::mt19937_64 rng(424242);
+  int feasible = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Instance q = RandomInstance(rng, 60);
+    const DenseQp2dResult r = SolveDenseQp2d(q.u_nom, q.a, q.b, q.box);
+    const auto ref = Enumerate(q, 0.0, 1e-11);
+    ASSERT_EQ(ref.has_value(), r.status == Status::kSolved) << "trial " << trial << " m=" << q.a.size();
+    if (!ref) continue;
+    ++feasible;
+    const double f = 0.5 * (r.u - q.u_nom).squaredNorm();
+    const double f_ref = 0.5 * (*ref - q.u_nom).squaredNorm();
+    EXPECT_LE(std::abs(f - f_ref), 1e-12 * (1.0 + f_ref)) << "trial " << trial;
+    EXPECT_LE(r.kkt_residual, 1e-12 * (1.0 + q.u_nom.norm())) << "trial " << trial;
+  }
+  EXPECT_GT(feasible, 40);
+}
+
 TEST(DenseQp2d, UnconstrainedAndBoxOnly) {
   const std::vector<Eigen::Vector2d> a;
   const std::vector<double> b;
