@@ -342,6 +342,7 @@ Ch6Run Run(const Problem& p, const std::string& gains_path) {
   int centralized_cold_retries = 0;
   online::SparseQpSolver sparse;
   online::SparseQpResult prev_sparse;
+  Eigen::SparseMatrix<double> prev_A;
   bool finite = true;
   double t = 0.0;
   auto record = [&](double time, bool control_instant, int k) {
@@ -416,8 +417,10 @@ Ch6Run Run(const Problem& p, const std::string& gains_path) {
         break;
       }
       online::SparseQpWarmStart w;
-      const bool warm = prev_sparse.x.size() == 2 * n && prev_sparse.y.size() == qp.A.rows();
-      if (warm) w = {prev_sparse.x, prev_sparse.y};
+      // Warm start from the last step; neighbour pairs come and go, so the
+      // row multipliers are carried over by row pattern (sparse_qp.h).
+      const bool warm = prev_sparse.x.size() == 2 * n && prev_sparse.y.size() == prev_A.rows();
+      if (warm) w = {prev_sparse.x, online::CarryRowMultipliers(prev_A, prev_sparse.y, qp.A)};
       online::SparseQpResult r = sparse.Solve(qp, warm ? &w : nullptr);
       double solve_s = r.solve_time_s;
       if (warm && r.status != Status::kSolved) {
@@ -431,6 +434,7 @@ Ch6Run Run(const Problem& p, const std::string& gains_path) {
       if (r.status == Status::kSolved) {
         for (int i = 0; i < n; ++i) u[i] = r.x.segment<2>(2 * i);
         prev_sparse = r;
+        prev_A = qp.A;
       } else {
         if (r.status == Status::kPrimalInfeasible) ++qp_infeasible_steps;
         if (distributed_step().first == Status::kInvalidInput) {
