@@ -5,6 +5,7 @@
 #include <exception>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "internal/odeint_backend.h"
 
@@ -33,6 +34,15 @@ std::string OptionsProblem(const AdaptiveIntegratorOptions& o) {
     msg << "AdaptiveIntegratorOptions.max_steps must be > 0, got " << o.max_steps;
   } else if (!FinitePositive(o.finite_difference_step)) {
     msg << "AdaptiveIntegratorOptions.finite_difference_step must be finite and > 0, got " << o.finite_difference_step;
+  } else if (o.error_weight.size() != 0 && o.method != AdaptiveMethod::kRosenbrock4) {
+    msg << "AdaptiveIntegratorOptions.error_weight is supported by kRosenbrock4 only (leave it empty)";
+  } else {
+    for (Eigen::Index i = 0; i < o.error_weight.size(); ++i) {
+      if (!FinitePositive(o.error_weight[i])) {
+        msg << "AdaptiveIntegratorOptions.error_weight[" << i << "] must be finite and > 0, got " << o.error_weight[i];
+        break;
+      }
+    }
   }
   return msg.str();
 }
@@ -94,6 +104,7 @@ struct AdaptiveIntegrator::Impl {
     s.absolute_tolerance = options.absolute_tolerance;
     s.relative_tolerance = options.relative_tolerance;
     s.max_step = options.max_step_s;
+    s.error_weight = options.error_weight;
     if (options.method == AdaptiveMethod::kDormandPrince5) {
       stepper = internal::MakeDormandPrince5(s, internal::CountedRhs{&f, &rhs_evaluations});
     } else {
@@ -132,6 +143,11 @@ void AdaptiveIntegrator::Initialize(double t0, const Eigen::Ref<const Eigen::Vec
     throw std::invalid_argument("AdaptiveIntegrator::Initialize: dt0 must be finite and ≥ 0 (0 = initial_step_s)");
   }
   Impl& m = *impl_;
+  if (m.options.error_weight.size() != 0 && m.options.error_weight.size() != x0.size()) {
+    throw std::invalid_argument("AdaptiveIntegrator::Initialize: error_weight has size " +
+                                std::to_string(m.options.error_weight.size()) + ", x0 has size " +
+                                std::to_string(x0.size()));
+  }
   if (!m.stepper || m.n != x0.size()) {
     m.n = static_cast<int>(x0.size());
     m.state.resize(m.n);

@@ -64,11 +64,12 @@ controller:
   filter: {rho: [1.0, 1.0], k: [20.0, 30.0], beta: [1.0, 10.0]}   # CHOICE: case 1's
   rbf: {nodes: 121, lower: -6.0, upper: 6.0, width: 0.1, layout: diagonal}
   g_p1: [[2.0, 1.0, 0.0], [0.0, 2.0, 1.0]]   # CHOICE: the known full-row-rank factor
-  # Simulation only (not the law): Rosenbrock 4, tolerance 1e-5 (the defaults; see
-  # problems/src/chapter5_simulator.cc for why an implicit method and this tolerance).
-  integrator: {method: rosenbrock4, tolerance: 1.0e-5}
+  # Simulation only (not the law): Rosenbrock 4, tolerance 1e-5 (the default), and
+  # CHOICE x2_tolerance 1e-3 for the entries x_{i,2}: with 1e-5 everywhere the step
+  # stays near 3e-5 s (~31 000 steps per simulated second, ~15 min of CPU for 30 s)
+  # because the error estimate is dominated by x_{i,2}, which the step-2 loop slaves
+  # to alpha_{i,1} at rates 4.5e4 ... 3e7 1/s; their local errors decay before they
+  # reach the outputs. Measured against a 1e-6 run over the first second: outputs
+  # within 8e-5 (1.2e-5 at t > 0.8 s), see problems/src/chapter5_simulator.cc.
+  integrator: {method: rosenbrock4, tolerance: 1.0e-5, x2_tolerance: 1.0e-3}
 
-# CHOICE: `concord reproduce` runs only the first second of case 2 (about 40 s of
-# CPU; the full 30 s costs about 15 min, see issue 9); `concord simulate` runs the
-# whole horizon.
-output: {reproduce_horizon_s: 1.0}

@@ -26,6 +26,28 @@
 // amplifies the integration error of z_p by |N v| ~ 1e6, so the input
 // curves show noise of that size between samples (the states do not).
 //
+// What sets the step (issue 9, measured on case 2 with 1e-5 everywhere:
+// ~31 000 steps and ~33 s of CPU per simulated second, ~15 min for 30 s;
+// case 1 ~4 700 steps/s): not the filter (5.19) — its modes are −3 … −21
+// s⁻¹ — nor ζ or θ̂, but x_{i,2}. The step-2 loop u = N(ζ_{i,2}) v_{i,2}
+// g_{p1}ᵀ z_{i,2}/‖g_{p1}‖ slaves x_{i,2} to α_{i,1}(x_{i,1}, ζ_{i,1}, t)
+// with real eigenvalues −4.5e4 … −1e5 s⁻¹ (agent 1, ζ_2 ≈ 69) and −7e6 …
+// −3e7 s⁻¹ (agents 2–4, ζ_2 ≈ 2800–3600), next to step-1 modes near
+// −960 ± 400i (FD Jacobian at t = 0.3 s). A linearly implicit step leaves
+// x_{i,2} off that curved slow manifold by an error that grows with h
+// (≈ 8e-5 at h = 3e-5 s, 1.6e-3 at 8e-4 s) whatever the stiffness, and
+// case 2's leader moves 19–37 times faster than case 1's (|ẏ_r| ≤ 1.5 vs
+// 0.04, 0.08); the error estimate was 99 % agent 1's x_{1,2} entries. That error decays at the
+// loop's rate and reaches the outputs only through ẋ_{i,1} = x_{i,2}, so
+// `x2_tolerance` (case 2: 1e-3) relaxes the tolerance of those entries
+// alone (AdaptiveIntegratorOptions::error_weight): ~6 500 steps per
+// simulated second and ~1.8 min of CPU for the 30 s. Against tolerance
+// 1e-6 everywhere over the first second: outputs within 8e-5 (1.2e-5 at
+// t > 0.8 s; 1.7e-6 with 1e-5 everywhere), tracking_rms_last_20pct 2.494e-3
+// vs 2.502e-3, ζ_{i,2} within 1.2 % (the sweep of the first 0.05 s is
+// sensitive), x_{i,2} samples within 3e-2 (median 2e-4: the dense output
+// inside long steps), the inputs only to their noise (see above).
+//
 // Metrics (summary.json):
 //  * min_constraint_margin: min over agents, output entries k and every
 //    accepted integrator step and sample of min(x_{i,1k} + k_{a,k}(t),
@@ -353,6 +375,15 @@ Ch5Run Run(const Problem& p, ProgressReporter* progress) {
   io.relative_tolerance = io.absolute_tolerance;
   io.initial_step_s = std::fmin(ij["initial_step_s"].get<double>(), dt);
   io.max_step_s = ij["max_step_s"].get<double>();
+  // x_{i,2}'s own tolerance (`x2_tolerance`, default `tolerance`): the error
+  // scale of those entries is multiplied by x2_tolerance / tolerance.
+  if (ij.contains("x2_tolerance") && !ij["x2_tolerance"].is_null() &&
+      io.method == models::AdaptiveMethod::kRosenbrock4) {
+    const double w = ij["x2_tolerance"].get<double>() / io.absolute_tolerance;
+    io.error_weight = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(loop.block()) * p.num_agents());
+    for (int i = 0; i < p.num_agents(); ++i)
+      io.error_weight.segment(loop.block() * i + kOutputs, kOutputs).setConstant(w);
+  }
   models::AdaptiveIntegrator integ(
       [&loop](double t, const Eigen::Ref<const Eigen::VectorXd>& s, Eigen::Ref<Eigen::VectorXd> ds) {
         loop.Rhs(t, s, ds);

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <utility>
 #include <vector>
 
 namespace concord::models {
@@ -237,6 +238,52 @@ TEST(AdaptiveIntegrator, RosenbrockHandlesStiffSystemWithFewSteps) {
   // step sequences agree closely.
   EXPECT_NEAR(static_cast<double>(ros_user.steps), static_cast<double>(ros_fd.steps), 0.1 * ros_fd.steps + 2);
   EXPECT_EQ(ros_user.rhs_evaluations < ros_fd.rhs_evaluations, true);
+}
+
+// error_weight (Rosenbrock4): w_i multiplies component i's error scale. Two
+// identical decoupled components ẋ = −x (so both carry the same error):
+//  * weights [1, 1e12] leave only the first term of the RMS norm,
+//    √((e/sc)²/2), i.e. a single ẋ = −x with both tolerances × √2;
+//  * weights [3, 3] are a single ẋ = −x with both tolerances × 3.
+// Equal step counts and endpoints (to rounding) against those references.
+TEST(AdaptiveIntegrator, ErrorWeightScalesOneComponentsTolerance) {
+  const OdeRhs f = [](double, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot) {
+    xdot = -x;
+  };
+  auto run = [&](int n, double tol, const Eigen::VectorXd& weight) {
+    AdaptiveIntegratorOptions o;
+    o.method = AdaptiveMethod::kRosenbrock4;
+    o.absolute_tolerance = o.relative_tolerance = tol;
+    o.error_weight = weight;
+    AdaptiveIntegrator integrator(f, o);
+    integrator.Initialize(0.0, Eigen::VectorXd::Ones(n));
+    Eigen::VectorXd x(n);
+    const IntegrationResult r = integrator.Integrate(3.0, &x);
+    EXPECT_EQ(r.status, Status::kSolved) << r.Summary();
+    return std::make_pair(r.steps, x[0]);
+  };
+  const auto loose_one = run(1, std::sqrt(2.0) * 1e-8, {});
+  const auto weighted = run(2, 1e-8, Eigen::Vector2d(1.0, 1e12));
+  EXPECT_EQ(weighted.first, loose_one.first);
+  EXPECT_NEAR(weighted.second, loose_one.second, 1e-12);
+  const auto three = run(1, 3e-8, {});
+  const auto both = run(2, 1e-8, Eigen::Vector2d(3.0, 3.0));
+  EXPECT_EQ(both.first, three.first);
+  EXPECT_NEAR(both.second, three.second, 1e-12);
+  // Unit weights are the unweighted controller, step for step.
+  EXPECT_EQ(run(2, 1e-8, Eigen::Vector2d(1.0, 1.0)).first, run(2, 1e-8, {}).first);
+  EXPECT_GT(run(1, 1e-8, {}).first, loose_one.first);  // the weight did loosen the control
+
+  AdaptiveIntegratorOptions bad;
+  bad.method = AdaptiveMethod::kRosenbrock4;
+  bad.error_weight = Eigen::Vector2d(1.0, 0.0);
+  EXPECT_EQ(bad.Validate(), Status::kInvalidInput);
+  bad.error_weight = Eigen::Vector2d(1.0, 2.0);
+  EXPECT_EQ(bad.Validate(), Status::kSolved);
+  AdaptiveIntegrator sized(f, bad);
+  EXPECT_THROW(sized.Initialize(0.0, Eigen::VectorXd::Ones(3)), std::invalid_argument);
+  bad.method = AdaptiveMethod::kDormandPrince5;
+  EXPECT_EQ(bad.Validate(), Status::kInvalidInput);
 }
 
 // Output times closer than the step: each lies in the last step or beyond,

@@ -3,9 +3,9 @@
 // the registered simulator exactly as `concord simulate` calls it, plus the
 // CLI's rejection of e^{ζ²} cos(πζ/2) from ζ(0) = 3.1π (RunConcord).
 //
-// Horizons are shortened with --set (the files' 30 s take about a minute
-// each in Release, see problems/data/thesis_ch5_*.yaml) to keep each test
-// small also under ASan. The closed loop settles within ~0.3 s (the step-1
+// Horizons are shortened with --set (the files' 30 s take about 1–2 min of
+// CPU each in Release, see problems/data/thesis_ch5_*.yaml) to keep each
+// test small also under ASan. The closed loop settles within ~0.3 s (the step-1
 // modes are near −600 s⁻¹, the step-2 modes −2e4 … −2e5 s⁻¹ once ζ has
 // swept), so the last fifth of a 1 s run is after the transient.
 //
@@ -15,7 +15,7 @@
 // of that order, or the leader's own swing, means "not tracking"; 1 % of
 // the swing is a hundredfold reduction and far inside the constraint
 // corridor (≥ 0.4 wide). Measured when written (1 s runs): case 1 7.50e-4,
-// flipped 7.50e-4, case 2 2.5e-3.
+// flipped 7.50e-4, case 2 2.49e-3 (2.50e-3 with tolerance 1e-6 everywhere).
 
 #include <gtest/gtest.h>
 
@@ -108,13 +108,11 @@ TEST(Chapter5Scenarios, Case1WithAFlippedControlDirectionStillTracks) {
 }
 
 // Case 2 (non-square, law (5.28) with g_p1): bound 1 % of the leader's amplitude 1.5.
-// DISABLED (too slow for the suite, not failing): ζ_{i,2} sweeps to ~3000 in
-// the first 0.1 s (|N| ~ 1e7), and Rosenbrock needs ~45 000 steps for the
-// first 0.5 s — about 33 s of CPU in Release (measured), far over the
-// per-test budget and ~10x that under ASan. Run it by hand with
-// --gtest_also_run_disabled_tests. Measured at 1 s: margin 0.519,
-// tracking_rms_last_20pct 2.5e-3, finite (issue 9 report).
-TEST(Chapter5Scenarios, DISABLED_Case2KeepsTheConstraintsAndTracks) {
+// The file's integrator (x2_tolerance 1e-3, see thesis_ch5_case2.yaml) makes
+// the first second cost about 7 s of CPU in Release (about 12 500 steps, most
+// of them in the first 0.1 s while ζ_{i,2} sweeps to ~3600); the last fifth
+// [0.8, 1] s is after the transient (settled by ~0.3 s).
+TEST(Chapter5Scenarios, Case2KeepsTheConstraintsAndTracks) {
   int code = -1;
   const nlohmann::json j = Simulate("thesis_ch5_case2", kShort, &code);
   ExpectTracks(j, code, 0.01 * 1.5);
@@ -136,6 +134,16 @@ TEST(Chapter5Scenarios, CliRejectsTheExponentialNussbaumFromTheThesisStart) {
   const auto ok = RunConcord("inspect " + SourcePath("problems/data/thesis_ch5_case1.yaml") +
                              " --set controller.nussbaum=exp_zeta2_cos --set controller.zeta0=1.5");
   EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
+}
+
+// x2_tolerance applies to Rosenbrock 4 only: with the explicit method it is
+// bad input naming the field (exit 2, nothing runs).
+TEST(Chapter5Scenarios, CliRejectsX2ToleranceWithTheExplicitMethod) {
+  const auto r = RunConcord("inspect " + SourcePath("problems/data/thesis_ch5_case2.yaml") +
+                            " --set controller.integrator.method=dormand_prince5");
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("controller.integrator.x2_tolerance"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("rosenbrock4"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -43,10 +43,11 @@ CONCORD_UBLAS_TRIVIAL_RESIZE(std::size_t)
 #include <boost/numeric/odeint/stepper/dense_output_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/generation.hpp>
 #include <boost/numeric/odeint/stepper/rosenbrock4.hpp>
-#include <boost/numeric/odeint/stepper/rosenbrock4_controller.hpp>
 #include <boost/numeric/odeint/stepper/rosenbrock4_dense_output.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
+#include <cmath>
+#include <utility>
 #include <vector>
 
 namespace concord::models::internal {
@@ -108,7 +109,86 @@ class DormandPrince5 final : public DenseStepper {
 using Ros4 = odeint::rosenbrock4<double>;
 using Ros4State = Ros4::state_type;    // ublas::vector<double>
 using Ros4Matrix = Ros4::matrix_type;  // ublas::matrix<double> (row-major)
-using Ros4Dense = odeint::rosenbrock4_dense_output<odeint::rosenbrock4_controller<Ros4>>;
+// Odeint's rosenbrock4_controller (Boost 1.74) with one change: the error
+// scale of component i is multiplied by weight_i (all 1: Odeint's own
+// controller, step for step). Same step policy: accept when
+// √(mean_i (err_i / sc_i)²) ≤ 1 with sc_i = weight_i·(atol + rtol·max(|x_old,i|,
+// |x_new,i|)); next step dt/fac with fac = clamp(err^¼/0.9, 1/6, 5), after an
+// accepted step also the predictive (Gustafsson) factor, no growth right after
+// a rejection, max_dt honoured. Odeint's controller has no per-component
+// scale, hence the copy.
+class WeightedRos4Controller {
+ public:
+  using stepper_type = Ros4;
+  using state_type = Ros4::state_type;
+  using value_type = double;
+  using time_type = double;
+  using stepper_category = odeint::controlled_stepper_tag;
+
+  WeightedRos4Controller(double atol, double rtol, double max_dt, Eigen::VectorXd weight)
+      : atol_(atol), rtol_(rtol), max_dt_(max_dt), weight_(std::move(weight)) {}
+
+  double Error(const state_type& x, const state_type& xold, const state_type& xerr) const {
+    const size_t n = x.size();
+    double err = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+      double sk = atol_ + rtol_ * std::max(std::abs(xold[i]), std::abs(x[i]));
+      if (weight_.size() != 0) sk *= weight_[static_cast<Eigen::Index>(i)];
+      err += xerr[i] * xerr[i] / sk / sk;  // as Odeint (bitwise the same steps with weight 1)
+    }
+    return std::sqrt(err / static_cast<double>(n));
+  }
+
+  template <class System>
+  odeint::controlled_step_result try_step(System sys, const state_type& x, double& t, state_type& xout, double& dt) {
+    if (max_dt_ != 0.0 && dt > max_dt_) {
+      dt = max_dt_;
+      return odeint::fail;
+    }
+    constexpr double kSafe = 0.9, kFac1 = 5.0, kFac2 = 1.0 / 6.0;
+    if (xerr_.size() != x.size()) xerr_.resize(x.size());
+    stepper_.do_step(sys, x, t, xout, dt, xerr_);
+    const double err = Error(xout, x, xerr_);
+    double fac = std::max(kFac2, std::min(kFac1, std::pow(err, 0.25) / kSafe));
+    double dt_new = dt / fac;
+    if (err <= 1.0) {
+      if (first_step_) {
+        first_step_ = false;
+      } else {
+        double fac_pred = (dt_old_ / dt) * std::pow(err * err / err_old_, 0.25) / kSafe;
+        fac_pred = std::max(kFac2, std::min(kFac1, fac_pred));
+        fac = std::max(fac, fac_pred);
+        dt_new = dt / fac;
+      }
+      dt_old_ = dt;
+      err_old_ = std::max(0.01, err);
+      if (last_rejected_) dt_new = std::min(dt_new, dt);
+      t += dt;
+      dt = max_dt_ != 0.0 ? std::min(max_dt_, dt_new) : dt_new;
+      last_rejected_ = false;
+      return odeint::success;
+    }
+    dt = dt_new;
+    last_rejected_ = true;
+    return odeint::fail;
+  }
+
+  template <class StateType>
+  void adjust_size(const StateType& x) {
+    xerr_.resize(x.size());
+  }
+  stepper_type& stepper() { return stepper_; }
+  const stepper_type& stepper() const { return stepper_; }
+
+ private:
+  Ros4 stepper_;
+  double atol_, rtol_, max_dt_;
+  Eigen::VectorXd weight_;
+  bool first_step_ = true, last_rejected_ = false;
+  double err_old_ = 0.0, dt_old_ = 0.0;
+  state_type xerr_;
+};
+using Ros4Dense = odeint::rosenbrock4_dense_output<WeightedRos4Controller>;
 
 struct Ros4Work {
   int n = 0;
@@ -147,7 +227,7 @@ class Rosenbrock4 final : public DenseStepper {
   Rosenbrock4(const DenseStepperSettings& s, CountedRhs rhs, OdeJacobian jacobian, long* jacobian_evaluations)
       : rhs_(std::move(rhs)),
         jacobian_(std::move(jacobian)),
-        stepper_(odeint::rosenbrock4_controller<Ros4>(s.absolute_tolerance, s.relative_tolerance, s.max_step)),
+        stepper_(WeightedRos4Controller(s.absolute_tolerance, s.relative_tolerance, s.max_step, s.error_weight)),
         scratch_(s.state_size) {
     work_.n = s.state_size;
     work_.rhs = &rhs_;

@@ -53,6 +53,8 @@ struct DenseStepperSettings {
   double absolute_tolerance = 1e-8;
   double relative_tolerance = 1e-8;
   double max_step = 0.0;  // 0 = unlimited
+  // Rosenbrock4 only: per-component factor on the error scale (empty = all 1).
+  Eigen::VectorXd error_weight;
 };
 
 // Dormand–Prince 5(4) with its continuous extension.

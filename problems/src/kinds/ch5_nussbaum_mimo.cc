@@ -55,6 +55,14 @@ const bool kRegistered = [] {
       .Choices({"rosenbrock4", "dormand_prince5"})
       .Default("rosenbrock4");
   integ.Number("tolerance", "absolute and relative local error tolerance").Positive().Default(1e-5);
+  integ
+      .Number("x2_tolerance",
+              "rosenbrock4 only: absolute and relative tolerance of the entries x_{i,2}, which the step-2 loop "
+              "(gain |N(ζ_{i,2})| v_{i,2}) slaves to α_{i,1} at rates ≥ 4e4 s⁻¹ once ζ has swept, so that their "
+              "local errors decay before they reach the outputs (problems/src/chapter5_simulator.cc). "
+              "thesis_ch5_case2.yaml: 1e-3")
+      .Positive()
+      .DefaultDoc("`tolerance`");
   integ.Number("initial_step_s", "first trial step, s (the start is violent)").Positive().Default(1e-7);
   integ.Number("max_step_s", "largest step, s (0: no limit beyond the output samples' dense output)")
       .NonNegative()
@@ -63,6 +71,14 @@ const bool kRegistered = [] {
   // N(ζ) and ζ(0) are checked when the file is loaded: e^{ζ²} cos(πζ/2)
   // from the thesis' ζ(0) = 3.1π starts at |N| ≈ 1e41 (NussbaumGainOptions).
   k.check = [](const Problem& p) {
+    if (p.controller.contains("integrator")) {
+      const nlohmann::json& ij = p.controller["integrator"];
+      if (ij.contains("x2_tolerance") && !ij["x2_tolerance"].is_null() &&
+          ij.value("method", std::string("rosenbrock4")) != "rosenbrock4") {
+        throw InputError("controller.integrator.x2_tolerance", "applies to method rosenbrock4 only",
+                         ij["x2_tolerance"].dump());
+      }
+    }
     online::NussbaumGainOptions o;
     const std::string name = p.controller["nussbaum"].get<std::string>();
     if (!online::ParseNussbaumType(name, &o.type)) throw InputError("controller.nussbaum", "unknown N(ζ)", name);

@@ -16,9 +16,11 @@
 // Error control: a step is accepted when the scaled local error estimate
 // is ≤ 1, with the scale sc_i = absolute_tolerance + relative_tolerance·s_i:
 //  * Dormand–Prince: max_i |err_i| / sc_i,  s_i = |x_i| + h|ẋ_i| (old state);
-//  * Rosenbrock4:    √(mean_i (err_i / sc_i)²), s_i = max(|x_old,i|, |x_new,i|).
-// These are Odeint's error checkers, stated here so that callers know the
-// exact criterion.
+//  * Rosenbrock4:    √(mean_i (err_i / (w_i sc_i))²), s_i = max(|x_old,i|, |x_new,i|),
+//    w_i = error_weight_i (1 when error_weight is empty).
+// These are Odeint's error checkers (the weight w_i is ours: Odeint's
+// rosenbrock4_controller with a per-component factor), stated here so that
+// callers know the exact criterion.
 
 #include <Eigen/Core>
 #include <functional>
@@ -56,6 +58,12 @@ struct AdaptiveIntegratorOptions {
   // perturbation of x_j is finite_difference_step·max(1, |x_j|), of t
   // finite_difference_step·max(1, |t|). > 0; the default is √ε.
   double finite_difference_step = 1.4901161193847656e-08;
+  // kRosenbrock4 only (must be empty for kDormandPrince5): w_i > 0 multiplies
+  // component i's error scale, so its tolerances become w_i·absolute and
+  // w_i·relative (e.g. a state slaved to others by a very fast loop, whose
+  // local error decays before it propagates). Empty = 1 for every component;
+  // otherwise its size must be the state size given to Initialize().
+  Eigen::VectorXd error_weight;
 
   // kInvalidInput with the rule broken; kSolved otherwise.
   [[nodiscard]] Status Validate() const;
@@ -75,8 +83,8 @@ class AdaptiveIntegrator {
 
   // Starts (or restarts, e.g. after a discontinuity of f) from (t0, x0);
   // t_prev = t_now = t0. The next trial step is initial_step_s, or `dt0` when
-  // given (> 0). Throws std::invalid_argument for an empty or non-finite x0
-  // or a non-finite t0.
+  // given (> 0). Throws std::invalid_argument for an empty or non-finite x0,
+  // a non-finite t0 or an error_weight whose size is not x0's.
   void Initialize(double t0, const Eigen::Ref<const Eigen::VectorXd>& x0, double dt0 = 0.0);
 
   // One accepted step [t_prev, t_now]. Returns kSolved; kNumericalFailure
