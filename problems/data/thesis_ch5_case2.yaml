@@ -73,3 +73,7 @@ controller:
   # within 8e-5 (1.2e-5 at t > 0.8 s), see problems/src/chapter5_simulator.cc.
   integrator: {method: rosenbrock4, tolerance: 1.0e-5, x2_tolerance: 1.0e-3}
 
+# CHOICE: `concord reproduce` runs the first 10 s of case 2 (about 36 s of CPU in
+# Release, ~56 000 steps); the full 30 s cost about 1.9 min (~193 000 steps), which
+# `concord simulate` runs.
+output: {reproduce_horizon_s: 10.0}

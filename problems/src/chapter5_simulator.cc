@@ -46,7 +46,9 @@
 // t > 0.8 s; 1.7e-6 with 1e-5 everywhere), tracking_rms_last_20pct 2.494e-3
 // vs 2.502e-3, ζ_{i,2} within 1.2 % (the sweep of the first 0.05 s is
 // sensitive), x_{i,2} samples within 3e-2 (median 2e-4: the dense output
-// inside long steps), the inputs only to their noise (see above).
+// inside long steps), the inputs only to their noise (see above). Over the
+// 30 s against x2_tolerance 1e-4 (593 000 steps, 5.7 min): outputs within
+// 2e-5 after 6 s, tracking_rms_last_20pct 7.705e-3 vs 7.714e-3.
 //
 // Metrics (summary.json):
 //  * min_constraint_margin: min over agents, output entries k and every
@@ -64,6 +66,7 @@
 // scenario file states the factorisation chosen).
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -529,6 +532,52 @@ std::string TextSummary(const nlohmann::json& j) {
   return o.str();
 }
 
+// The figures draw fewer points than the CSVs hold (30 000 samples per
+// series over 30 s made each SVG ~2–4 MB): the time axis is cut into
+// `columns` equal bins (one per pixel of the picture's width) and each
+// bin keeps, in time order, its first, lowest, highest and last sample, so
+// every extreme and the line's path between bins survive. A non-finite
+// sample is kept as it is (it splits the polyline). Marker series and
+// series with ≤ 4 points per bin are returned unchanged.
+PlotSeries Thinned(PlotSeries s, int columns) {
+  const size_t n = s.x.size();
+  if (s.markers || columns < 1 || n <= 4 * static_cast<size_t>(columns) || s.y.size() != n) return s;
+  const double x0 = s.x.front(), span = s.x.back() - s.x.front();
+  if (!(span > 0.0) || !std::isfinite(span)) return s;
+  auto bin = [&](size_t k) {
+    return std::min(columns - 1, static_cast<int>(std::floor((s.x[k] - x0) / span * columns)));
+  };
+  std::vector<double> x, y;
+  x.reserve(4 * static_cast<size_t>(columns) + 16);
+  y.reserve(x.capacity());
+  size_t k = 0;
+  while (k < n) {
+    if (!std::isfinite(s.y[k]) || !std::isfinite(s.x[k])) {
+      x.push_back(s.x[k]);
+      y.push_back(s.y[k]);
+      ++k;
+      continue;
+    }
+    const int b = bin(k);
+    size_t lo = k, hi = k, last = k, j = k + 1;
+    for (; j < n && std::isfinite(s.y[j]) && std::isfinite(s.x[j]) && bin(j) == b; ++j) {
+      if (s.y[j] < s.y[lo]) lo = j;
+      if (s.y[j] > s.y[hi]) hi = j;
+      last = j;
+    }
+    size_t keep[4] = {k, std::min(lo, hi), std::max(lo, hi), last};
+    for (int q = 0; q < 4; ++q) {
+      if (q > 0 && keep[q] == keep[q - 1]) continue;
+      x.push_back(s.x[keep[q]]);
+      y.push_back(s.y[keep[q]]);
+    }
+    k = j;
+  }
+  s.x = std::move(x);
+  s.y = std::move(y);
+  return s;
+}
+
 void WriteResults(ResultsWriter& w, const Problem& p, const Ch5Run& run, const std::string& tag) {
   const int n = run.agents;
   const int every = p.output.contains("csv_every") ? p.output["csv_every"].get<int>() : 1;
@@ -577,7 +626,9 @@ void WriteResults(ResultsWriter& w, const Problem& p, const Ch5Run& run, const s
     PlotOptions o;
     o.title = title + tag;
     o.y_label = ylabel;
-    w.WriteFigure(name, series, o, title);
+    std::vector<PlotSeries> thin;
+    for (const PlotSeries& s : series) thin.push_back(Thinned(s, o.width_px));
+    w.WriteFigure(name, thin, o, title);
   };
   auto column = [&](const TimeSeriesTable& tab, const std::string& name) {
     return PlotSeries{name, tab.Column("t_s"), tab.Column(name), false};

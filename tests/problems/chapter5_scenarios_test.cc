@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -134,6 +135,33 @@ TEST(Chapter5Scenarios, CliRejectsTheExponentialNussbaumFromTheThesisStart) {
   const auto ok = RunConcord("inspect " + SourcePath("problems/data/thesis_ch5_case1.yaml") +
                              " --set controller.nussbaum=exp_zeta2_cos --set controller.zeta0=1.5");
   EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
+}
+
+// The figures are thinned, the CSVs are not: 0.5 s sampled every 0.1 ms is
+// 5001 rows in states.csv, while each polyline of Fig. 5.5 keeps at most
+// 4 points per pixel column of the 720-pixel-wide picture (first, lowest,
+// highest, last) and at least one per column the samples cover.
+TEST(Chapter5Scenarios, FiguresThinTheSamplesTheCsvKeepsThemAll) {
+  int code = -1;
+  const nlohmann::json j = Simulate("thesis_ch5_case1", {"time.horizon_s=0.5", "time.step_s=0.0001"}, &code);
+  ASSERT_EQ(code, 0) << j.dump();
+  std::ifstream csv(OutDir("thesis_ch5_case1") / "states.csv");
+  std::string line;
+  int rows = -1;  // the header
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 5001);
+  std::ifstream svg(OutDir("thesis_ch5_case1") / "fig5_5_x11.svg");
+  const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  int polylines = 0;
+  for (size_t at = text.find("<polyline"); at != std::string::npos; at = text.find("<polyline", at + 1)) {
+    const size_t from = text.find("points=\"", at) + 8, to = text.find('"', from);
+    int points = 0;
+    for (size_t k = from; k < to; ++k) points += text[k] == ',';
+    EXPECT_LE(points, 4 * 720);
+    EXPECT_GE(points, 720);
+    ++polylines;
+  }
+  EXPECT_EQ(polylines, 7);  // four agents, y_r, −k_a, k_b
 }
 
 // x2_tolerance applies to Rosenbrock 4 only: with the explicit method it is
