@@ -125,6 +125,16 @@ double ZbfQpController::PushCapacity(int i, const Eigen::Vector2d& dir,
   return c;
 }
 
+void ZbfQpController::InputBounds(int i, int c, std::span<const Eigen::Vector2d> v, double& lo,
+                                  double& hi) const noexcept {
+  const ZbfQpOptions& o = options_;
+  hi = o.alpha[i], lo = -o.alpha[i];  // the box ‖u_i‖∞ ≤ α_i
+  if (o.enforce_velocity_limits) {
+    hi = std::min(hi, o.velocity_barrier_gain_per_s * (o.beta[i] - v[i][c]));
+    lo = std::max(lo, -o.velocity_barrier_gain_per_s * (o.beta[i] + v[i][c]));
+  }
+}
+
 double ZbfQpController::Share(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v) const noexcept {
   const ZbfQpOptions& o = options_;
   double share = o.alpha[i] / (o.alpha[i] + o.alpha[j]);  // (6.22)
@@ -258,11 +268,9 @@ bool ZbfQpController::SolveGroup(int size, std::span<const Eigen::Vector2d> p, s
       add(k, -1, -z.dp, Eigen::Vector2d::Zero(), z.b);
     }
     for (int c = 0; c < 2; ++c) {
-      double upper = ai, lower = ai;  // the box ‖u_i‖∞ ≤ α_i
-      if (o.enforce_velocity_limits) {
-        upper = std::min(upper, o.velocity_barrier_gain_per_s * (o.beta[i] - v[i][c]));
-        lower = std::min(lower, o.velocity_barrier_gain_per_s * (o.beta[i] + v[i][c]));
-      }
+      double lo = 0.0, upper = 0.0;
+      InputBounds(i, c, v, lo, upper);
+      const double lower = -lo;
       Eigen::Vector2d e = Eigen::Vector2d::Zero();
       e[c] = 1.0;
       add(k, -1, e, Eigen::Vector2d::Zero(), upper);
@@ -288,13 +296,9 @@ bool ZbfQpController::SolveGroup(int size, std::span<const Eigen::Vector2d> p, s
     if (!ok) continue;
     // The box and velocity rows hold to rounding (≤ 1e-12 relative); clamp to
     // them exactly. The change is far below the safety rows' margin.
-    const double a = o.alpha[i];
     for (int c = 0; c < 2; ++c) {
-      double hi = a, lo = -a;
-      if (o.enforce_velocity_limits) {
-        hi = std::min(hi, o.velocity_barrier_gain_per_s * (o.beta[i] - v[i][c]));
-        lo = std::max(lo, -o.velocity_barrier_gain_per_s * (o.beta[i] + v[i][c]));
-      }
+      double lo = 0.0, hi = 0.0;
+      InputBounds(i, c, v, lo, hi);
       group_u_[k][c] = std::min(std::max(group_u_[k][c], lo), hi);
     }
     u[i] = group_u_[k];
@@ -401,13 +405,9 @@ bool ZbfQpController::AssembleCentralized(std::span<const Eigen::Vector2d> p, st
     }
   }
   for (int i = 0; i < n; ++i) {
-    const double a = o.alpha[i];
     for (int c = 0; c < 2; ++c) {
-      double l = -a, h = a;
-      if (o.enforce_velocity_limits) {
-        h = std::min(h, o.velocity_barrier_gain_per_s * (o.beta[i] - v[i][c]));
-        l = std::max(l, -o.velocity_barrier_gain_per_s * (o.beta[i] + v[i][c]));
-      }
+      double l = 0.0, h = 0.0;
+      InputBounds(i, c, v, l, h);
       t.emplace_back(row, 2 * i + c, 1.0);
       lo.push_back(l);
       up.push_back(h);

@@ -677,17 +677,7 @@ nlohmann::json RunAndWrite(const Problem& p, const std::filesystem::path& dir, c
   ResultsWriter w(dir, "Chapter 5: " + p.name + tag);
   WriteResults(w, p, run, tag);
   nlohmann::json summary = Summary(p, run, signs);
-  nlohmann::json listed = nlohmann::json::array();
-  for (const std::string& f : w.csv_files()) listed.push_back(f);
-  listed.push_back("summary.json");
-  for (const std::string& f : w.figures()) listed.push_back(f);
-  listed.push_back("index.html");
-  summary["files"] = listed;
-  w.WriteSummary(summary);
-  w.WriteIndex("<p>" + HtmlEscape(TextSummary(summary)) + "</p>");
-  if (files != nullptr) {
-    for (const auto& f : listed) files->push_back(f.get<std::string>());
-  }
+  w.Finish(summary, TextSummary(summary), files);
   return summary;
 }
 

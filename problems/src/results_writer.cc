@@ -150,6 +150,20 @@ void ResultsWriter::WriteSummary(const nlohmann::json& summary) {
   WriteText(dir_ / "summary.json", summary.dump(2) + "\n");
 }
 
+void ResultsWriter::Finish(nlohmann::json& summary, const std::string& notes_text, std::vector<std::string>* files) {
+  nlohmann::json listed = nlohmann::json::array();
+  for (const std::string& f : csv_files_) listed.push_back(f);
+  listed.push_back("summary.json");
+  for (const std::string& f : figures_) listed.push_back(f);
+  listed.push_back("index.html");
+  summary["files"] = listed;
+  WriteSummary(summary);
+  WriteIndex("<p>" + HtmlEscape(notes_text) + "</p>");
+  if (files != nullptr) {
+    for (const auto& f : listed) files->push_back(f.get<std::string>());
+  }
+}
+
 void ResultsWriter::WriteIndex(const std::string& notes_html) {
   std::ostringstream s;
   s << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << HtmlEscape(title_) << "</title>\n"

@@ -186,6 +186,8 @@ class ZbfQpController {
   double PushCapacity(int i, const Eigen::Vector2d& dir, std::span<const Eigen::Vector2d> v) const noexcept;
   // Fills the rows of agent i's QP; returns their number.
   int AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) noexcept;
+  // Bounds lo ≤ u_{i,c} ≤ hi from the box and the velocity barrier.
+  void InputBounds(int i, int c, std::span<const Eigen::Vector2d> v, double& lo, double& hi) const noexcept;
   // Share of b_ij that agent i takes under the share rule (6.22).
   double Share(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v) const noexcept;
   // Neighbourhood repair of the agents flagged in fell_back_ (see above).

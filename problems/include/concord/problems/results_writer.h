@@ -41,6 +41,11 @@ class ResultsWriter {
   // DIR/index.html: title, the summary as a table (nested objects flattened
   // to dotted names), the figures, links to the CSV files. Call last.
   void WriteIndex(const std::string& notes_html = "");
+  // Closes a run: summary["files"] = the CSV files, summary.json, the figures
+  // and index.html (in that order); writes summary.json, then index.html with
+  // `notes_text` (HTML-escaped) as its note; appends the names to *files when
+  // given.
+  void Finish(nlohmann::json& summary, const std::string& notes_text, std::vector<std::string>* files = nullptr);
 
   const std::vector<std::string>& figures() const { return figures_; }
   const std::vector<std::string>& csv_files() const { return csv_files_; }
