@@ -117,6 +117,10 @@ struct Run {
         why = "Hessian not positive definite";
         return Exit::kFailure;
       }
+      if (trace_)
+        std::fprintf(stderr, "[sdp] centre ph%d mu %.3e ipopt %d %s dec %.3e t %.3e R %.2e s %.2e |y| %.2e\n",
+                     phase1 ? 1 : 2, mu, cr.iterations, cr.ipopt_status_name.c_str(), decrement, y(m - 1),
+                     bar.trace_bound(), bar.slack_trace(), y.norm());
       failures = decrement <= theta ? 0 : failures + 1;
       if (failures >= 3) {
         why = "Ipopt centring failed three times in a row (" + cr.ipopt_status_name + ")";
@@ -186,16 +190,19 @@ struct Run {
         for (auto& B : W) B *= mu;
         X = std::move(W);
       }
-      // Trace bound active? In phase II it only matters when its multiplier
-      // μ/s spoils dual feasibility (F_i•X = c_i − μ trF_i/s at the centre):
-      // a bound active along a zero-cost direction (gpp100, qap5) is kept,
-      // since growing it only worsens the conditioning of F(y).
+      // Trace bound active? In both phases it only matters when it binds or
+      // its multiplier μ/s spoils dual feasibility (F_i•X = c_i − μ trF_i/s at
+      // the centre; in phase I, c_i = 0 is what a certificate needs): a bound
+      // active along a zero-cost direction (gpp100, qap5, the phase-I problem
+      // of any LMI with a recession direction, where the centre always has
+      // s ≈ R/(n+1)) is kept, since growing it only moves the centre out and
+      // worsens the conditioning of F(y).
       const bool bound_active = std::isfinite(bar.trace_bound()) && bar.slack_trace() < 0.1 * bar.trace_bound();
       // It is judged once the path is otherwise done (μ·n below the gap target).
       const bool path_done = mu * bar.degree() <= opt.target_gap * (1.0 + std::abs(p.c.dot(y)));
       // A bound that binds (s → 0 with μ, control4) is grown at once.
       const bool bound_matters =
-          phase1 || bar.slack_trace() < 1e-3 * bar.trace_bound() ||
+          bar.slack_trace() < 1e-3 * bar.trace_bound() ||
           (path_done && mu * bar.trace_F().norm() / bar.slack_trace() > 0.1 * opt.target_feasibility * c1);
       if (bound_active && bound_matters) {
         if (bar.trace_bound() < opt.trace_bound_max_factor * trace_base) {
@@ -327,6 +334,7 @@ void SdpSolverOptions::Validate() const {
                                 ": expects a value in (0, 1)");
   }
   positive(trace_bound_factor, "trace_bound_factor");
+  positive(phase1_retry_trace_bound_factor, "phase1_retry_trace_bound_factor");
   positive(infeasibility_tolerance, "infeasibility_tolerance");
   positive(time_limit_s, "time_limit_s");
   if (!(step_fraction > 0.0 && step_fraction < 1.0)) {
@@ -446,20 +454,31 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
     Eigen::VectorXd z = Eigen::VectorXd::Zero(m + 1);
     z(m) = 1.1 * std::max(0.0, -lmin) + 1.0;
     const SdpProblem p1 = PhaseOneProblem(problem, z(m));
-    SdpBarrier bar1(p1);
-    bar1.SetPoint(z);
-    double tr0 = 0.0;
-    for (const auto& B : bar1.FBlocks()) tr0 += B.trace();
-    const double base1 = std::max(1.0, tr0);
-    phase1_base = base1;
-    bar1.set_trace_bound(options.trace_bound_factor * base1);
-    if (!bar1.SetPoint(z)) {
-      res.message = "phase I start not strictly feasible";
-      return finish();
+    const Eigen::VectorXd z0 = z;
+    // First with the phase-II trace scale; when that run fails (neither a
+    // feasible point nor a certificate), once more from the start with the
+    // small bound of phase1_retry_trace_bound_factor.
+    Exit e = Exit::kFailure;
+    for (const double factor : {options.trace_bound_factor, options.phase1_retry_trace_bound_factor}) {
+      SdpBarrier bar1(p1);
+      z = z0;
+      bar1.SetPoint(z);
+      double tr0 = 0.0;
+      for (const auto& B : bar1.FBlocks()) tr0 += B.trace();
+      const double base1 = std::max(1.0, tr0);
+      phase1_base = base1;
+      bar1.set_trace_bound(factor * base1);
+      if (!bar1.SetPoint(z)) {
+        res.message = "phase I start not strictly feasible";
+        return finish();
+      }
+      double mu1 = z(m) / p1.total_dimension();
+      e = run.Follow(p1, bar1, z, mu1, true, base1);
+      res.mu = mu1;
+      if (e == Exit::kFeasibleFound || e == Exit::kPrimalInfeasible) break;
+      ++res.phase1_restarts;
+      if (run.OutOfTime()) break;
     }
-    double mu1 = z(m) / p1.total_dimension();
-    const Exit e = run.Follow(p1, bar1, z, mu1, true, base1);
-    res.mu = mu1;
     if (e == Exit::kPrimalInfeasible) {
       res.status = Status::kPrimalInfeasible;
       res.message = "phase I: no y with F(y) ⪰ 0 (certificate X: tr X = 1, F_i•X ≈ 0, F_0•X = " +
@@ -480,7 +499,10 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
     }
   }
 
-  // ---- Phase II.
+  // ---- Phase II. The phase-I dual estimate belongs to the other problem
+  // (one block more): it must never be reported for this one.
+  run.X.clear();
+  run.x_corrected = false;
   double tr0 = 0.0;
   for (const auto& B : bar.FBlocks()) tr0 += B.trace();
   // The trace scale of the problem: from the phase-I start when phase I ran

@@ -40,7 +40,9 @@
 //    exceeds the rounding bound ε‖Σ|y_i||F_i| + |F_0|‖_F.
 //  * Phase I. If F(0) is not positive definite, the same loop runs on
 //    minimise t s.t. F(y) + t I ⪰ 0 from (0, t₀) and stops at the first
-//    Ipopt iterate with t < 0 (a strictly feasible y). If the phase-I dual
+//    Ipopt iterate with t < 0 (a strictly feasible y). Its trace bound grows
+//    by the same rule; a failed phase I is run once more with a small bound
+//    (phase1_retry_trace_bound_factor). If the phase-I dual
 //    estimate X (X ⪰ 0, F_i•X ≈ 0, tr X = 1) reaches F_0•X > 0 with
 //    ‖(F_i•X)_i‖₂ ≤ infeasibility_tolerance · F_0•X, that X is returned as
 //    the proof of primal infeasibility.
@@ -98,6 +100,13 @@ struct SdpSolverOptions {
   double trace_bound_factor = 1e4;
   double trace_bound_growth = 1e4;
   double trace_bound_max_factor = 1e12;
+  // Phase I runs first with R = trace_bound_factor · max(1, tr of its start).
+  // When that run ends with neither a feasible point nor a certificate, it is
+  // run once more from the start with R = this · max(1, tr of its start): the
+  // analytic centre of a trace-bounded set with a recession direction lies
+  // near the bound (s ≈ R/(n+1)), and a far centre can take more Newton steps
+  // than a centring allows (the Chapter 2 analysis LMIs at ε = 0, τ_M = 1).
+  double phase1_retry_trace_bound_factor = 10.0;
   // Relative residual allowed in an infeasibility certificate (see above).
   double infeasibility_tolerance = 1e-8;
 
@@ -116,6 +125,7 @@ struct SdpResult {
   bool dimacs_valid = false;
   int iterations = 0;         // Ipopt iterations (Newton steps), both phases
   int phase1_iterations = 0;  // of which in phase I
+  int phase1_restarts = 0;    // phase-I runs that failed and were restarted (see phase1_retry_trace_bound_factor)
   int outer_iterations = 0;   // barrier-parameter updates, both phases
   double mu = 0.0;            // final barrier parameter
   double solve_time_s = 0.0;
