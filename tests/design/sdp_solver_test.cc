@@ -240,6 +240,24 @@ TEST(SdplibHinf, NeverOptimalAboveToleranceAndComparedWithReferenceRuns) {
   }
 }
 
+// A Chapter 2 analysis LMI (ε = 0, τ_M = 1) whose strictly feasible points
+// are far from the phase-I centre under a loose trace bound: phase I once
+// ended numerical_failure here while CSDP solves it. The reference is CSDP's
+// γ² (recorded in the file's comment lines).
+TEST(SdpSolver, ChapterTwoAnalysisLmiMatchesCsdp) {
+  const SdpProblem p = ReadSdpaFile(testing::SourcePath("tests/design/data/chapter2_analysis_lmi_eps0_tau1.dat-s"));
+  const SdpResult r = SolveSdp(p);
+  std::printf("[chapter2] %s (phase-I restarts %d)\n", r.Summary().c_str(), r.phase1_restarts);
+  ASSERT_EQ(r.status, Status::kSolved) << r.Summary();
+  const double csdp_gamma2 = 0.1161627855586380847;
+  EXPECT_NEAR(r.primal_objective, csdp_gamma2, 1e-6 * csdp_gamma2);
+  EXPECT_NEAR(r.y(12), csdp_gamma2, 1e-6 * csdp_gamma2);
+  // Strictly feasible: every block of F(y) positive definite by its eigenvalues.
+  for (const Eigen::MatrixXd& Z : r.Z) {
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Z, Eigen::EigenvaluesOnly).eigenvalues()(0), 0.0);
+  }
+}
+
 TEST(SdpSolver, RejectsBadOptionsAndProblems) {
   SdpProblem p;
   p.block_sizes = {2};
