@@ -693,8 +693,12 @@ const bool kRegistered = [] {
            const std::string sub = faulty ? "with_faults" : "without_faults";
            const Problem q = faulty ? *ctx.problem : WithoutFaults(*ctx.problem);
            std::vector<std::string> files;
-           const nlohmann::json j =
-               RunAndWrite(q, ctx.scenario_dir / sub, faulty ? " (faults)" : " (no faults)", ctx.progress, &files);
+           // The run with the file's faults is the simulation section's, when it ran.
+           const bool reuse = faulty && ctx.simulation_summary != nullptr;
+           const nlohmann::json j = reuse ? *ctx.simulation_summary
+                                          : RunAndWrite(q, ctx.scenario_dir / sub,
+                                                        faulty ? " (faults)" : " (no faults)", ctx.progress, &files);
+           if (reuse) sec.links.push_back("simulation/index.html");
            // A definite finding: the run reached the horizon, or it ended where
            // an output reached its bound (located in time). Anything else is not.
            all_ok = all_ok && (j["completed"].get<bool>() || j["status"] == "constraint_violated");

@@ -719,7 +719,12 @@ const bool kRegistered = [] {
          if (also_flipped) runs.emplace_back("agent1_sign_flipped", Flipped(p, 0));
          for (const auto& [sub, q] : runs) {
            std::vector<std::string> files;
-           const nlohmann::json j = RunAndWrite(q, ctx.scenario_dir / sub, " (" + sub + ")", ctx.progress, &files);
+           // The nominal run is the simulation section's, when it ran.
+           const bool reuse = sub == "nominal" && ctx.simulation_summary != nullptr;
+           const nlohmann::json j =
+               reuse ? *ctx.simulation_summary
+                     : RunAndWrite(q, ctx.scenario_dir / sub, " (" + sub + ")", ctx.progress, &files);
+           if (reuse) sec.links.push_back("simulation/index.html");
            all_ok = all_ok && Definite(j);
            for (const char* key : {"status", "min_constraint_margin", "tracking_rms_last_20pct", "max_abs_input",
                                    "finite", "rbf_max_term"}) {

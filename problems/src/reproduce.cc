@@ -246,6 +246,7 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
         ReportContext ctx;
         ctx.problem = &problem;
         ctx.scenario_dir = scenario_dir;
+        if (sim.metrics.is_object() && !sim.metrics.empty()) ctx.simulation_summary = &sim.metrics;
         ProgressReporter silent(false);
         ctx.progress = options.progress ? options.progress : &silent;
         const ReportSection out = provider.run(ctx);

@@ -102,6 +102,11 @@ struct ReportContext {
   const Problem* problem = nullptr;
   std::filesystem::path scenario_dir;  // DIR/<scenario name>/ (exists)
   ProgressReporter* progress = nullptr;
+  // The summary of this scenario's simulation section when it ran in the same
+  // report (its files are in scenario_dir/simulation/), else null: a section
+  // that needs the scenario's own run as given takes it from here instead of
+  // running it again.
+  const nlohmann::json* simulation_summary = nullptr;
 };
 struct ReportSection {
   std::string title;
