@@ -1,12 +1,21 @@
 // The centralized ZBF-QP (6.19)–(6.21) over all 2N inputs on the fixed scene
 // of issue 6, N = 10, 100, 1000, 5000: cold (fresh solver: pattern, CHOLMOD
 // analysis, factorisations) and warm along 20 steps (same solver, previous
-// solution as start, analysis reused while the neighbour pairs do not
-// change; `--steps K` for another number of steps), tolerance 1e-9 relative (SparseQpOptions::tolerance). The scene
+// solution as start with the row multipliers carried by row pattern,
+// online::CarryRowMultipliers; analysis reused while the neighbour pairs do
+// not change, else the previous ordering; `--steps K` for another number of
+// steps), tolerance 1e-9 relative (SparseQpOptions::tolerance). The scene
 // moves with the centralized solution applied (zero-order hold, 0.01 s).
+// Times: wall clock (SparseQpResult::solve_time_s) and process CPU time (on
+// a shared machine the CPU time is the steadier figure). CHOLMOD 3's
+// supernodal factorisation asks OpenMP for a fixed team of threads; on a
+// loaded 2-core machine run with OMP_THREAD_LIMIT=1, else the spinning
+// threads cost more than they give.
+// Flags: --amd/--metis/--auto-ordering, --supernodal/--simplicial,
+// --centering-floor X, --warm-margin X, --no-cvxopt.
 // The step-0 QPs are exported and solved by cvxopt's solvers.qp
-// (bench/qp_cvxopt.py) in the same run, with time ratios and objective
-// differences printed.
+// (bench/qp_cvxopt.py) in the same run, with time ratios (cvxopt's wall time
+// over ours) and objective differences printed.
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -19,8 +28,23 @@ int main(int argc, char** argv) {
   std::vector<int> sizes;
   bool run_cvxopt = true;
   int steps = 20;
+  online::SparseQpOptions opt;
   for (int k = 1; k < argc; ++k) {
-    if (std::string(argv[k]) == "--no-cvxopt") {
+    if (std::string(argv[k]) == "--supernodal") {
+      opt.supernodal_factorization = true;
+    } else if (std::string(argv[k]) == "--simplicial") {
+      opt.supernodal_factorization = false;
+    } else if (std::string(argv[k]) == "--metis") {
+      opt.ordering = online::SparseQpOptions::Ordering::kMetis;
+    } else if (std::string(argv[k]) == "--auto-ordering") {
+      opt.ordering = online::SparseQpOptions::Ordering::kAuto;
+    } else if (std::string(argv[k]) == "--amd") {
+      opt.ordering = online::SparseQpOptions::Ordering::kAmd;
+    } else if (std::string(argv[k]) == "--centering-floor" && k + 1 < argc) {
+      opt.centering_floor = std::atof(argv[++k]);
+    } else if (std::string(argv[k]) == "--warm-margin" && k + 1 < argc) {
+      opt.warm_start_interior_margin = std::atof(argv[++k]);
+    } else if (std::string(argv[k]) == "--no-cvxopt") {
       run_cvxopt = false;
     } else if (std::string(argv[k]) == "--steps" && k + 1 < argc) {
       steps = std::atoi(argv[++k]);
@@ -41,11 +65,13 @@ int main(int argc, char** argv) {
     bench::Scene s = bench::MakeScene(n, 11);
     online::ZbfQpController ctrl;
     if (ctrl.Setup(n, bench::SceneOptions(n)) != Status::kSolved) return 1;
-    online::SparseQpSolver solver;
+    online::SparseQpSolver solver(opt);
     online::SparseQpResult prev;
-    std::vector<double> warm_ms;
+    Eigen::SparseMatrix<double> prev_a;
+    std::vector<double> warm_ms, warm_cpu_ms;
+    double cold_cpu_ms = 0.0, warm_setup_ms = 0.0;
     std::vector<int> warm_it;
-    int reused = 0, not_solved = 0;
+    int reused = 0, order_reused = 0, not_solved = 0;
     double cold_ms = 0.0, cold_setup_ms = 0.0, cold_it = 0;
     std::size_t rows0 = 0;
     double fnnz = 0.0;
@@ -56,8 +82,10 @@ int main(int argc, char** argv) {
       if (!ctrl.AssembleCentralized(s.p, s.v, s.u_nom, qp)) return 1;
       online::SparseQpResult r;
       if (k == 0) {
-        online::SparseQpSolver cold;
+        online::SparseQpSolver cold(opt);
+        const double c0 = bench::CpuNow();
         r = cold.Solve(qp);
+        cold_cpu_ms = (bench::CpuNow() - c0) * 1e3;
         cold_ms = r.solve_time_s * 1e3;
         cold_setup_ms = r.setup_time_s * 1e3;
         cold_it = r.iterations;
@@ -69,28 +97,38 @@ int main(int argc, char** argv) {
         bench::WriteMmqp(qp, f, "zbf_centralized_n" + std::to_string(n));
         exported.push_back({n, f, r.objective, cold_ms * 1e-3});
       } else {
-        online::SparseQpWarmStart w{prev.x, prev.y};
-        if (w.y.size() != qp.A.rows()) w.y = Eigen::VectorXd::Zero(qp.A.rows());  // rows changed: primal only
+        // Rows come and go with the neighbour pairs: multipliers carried by
+        // row pattern (online::CarryRowMultipliers).
+        online::SparseQpWarmStart w{prev.x, online::CarryRowMultipliers(prev_a, prev.y, qp.A)};
+        const double c0 = bench::CpuNow();
         r = solver.Solve(qp, &w);
+        warm_cpu_ms.push_back((bench::CpuNow() - c0) * 1e3);
         warm_ms.push_back(r.solve_time_s * 1e3);
+        warm_setup_ms += r.setup_time_s * 1e3;
         warm_it.push_back(r.iterations);
         reused += r.analysis_reused;
+        order_reused += r.ordering_reused;
       }
       if (r.status != Status::kSolved) ++not_solved;
       prev = r;
+      prev_a = qp.A;
       for (int i = 0; i < n; ++i) u[i] = r.x.segment<2>(2 * i);
       bench::Advance(s, u);
     }
-    double wm = 0.0, wi = 0.0;
+    double wm = 0.0, wi = 0.0, wc = 0.0;
     for (double t : warm_ms) wm += t;
+    for (double t : warm_cpu_ms) wc += t;
     for (int t : warm_it) wi += t;
-    wm /= warm_ms.size();
-    wi /= warm_it.size();
+    const double nw = std::max<std::size_t>(1, warm_ms.size());
+    wm /= nw, wc /= nw, wi /= nw;
     std::printf(
-        "centralized ZBF-QP N = %d (%d vars, %zu rows, factor nnz %.0f): cold %.3f ms (%d it, setup %.3f ms); "
-        "warm mean %.3f ms, p99 %.3f ms, %.1f it, analysis reused %d/%d; not kSolved %d\n",
-        n, 2 * n, rows0, fnnz, cold_ms, static_cast<int>(cold_it), cold_setup_ms, wm, bench::Percentile(warm_ms, 0.99),
-        wi, reused, steps, not_solved);
+        "centralized ZBF-QP N = %d (%d vars, %zu rows, factor nnz %.0f): cold %.1f ms wall, %.1f ms CPU (%d it, setup "
+        "%.1f ms); warm mean %.1f ms wall (p99 %.1f), %.1f ms CPU (p99 %.1f), %.1f it, setup %.1f ms wall, analysis "
+        "reused %d/%d, "
+        "ordering reused %d/%d; not kSolved %d\n",
+        n, 2 * n, rows0, fnnz, cold_ms, cold_cpu_ms, static_cast<int>(cold_it), cold_setup_ms, wm,
+        bench::Percentile(warm_ms, 0.99), wc, bench::Percentile(warm_cpu_ms, 0.99), wi, warm_setup_ms / nw, reused,
+        steps, order_reused, steps, not_solved);
     std::fflush(stdout);
   }
   if (!run_cvxopt) return 0;
