@@ -498,7 +498,16 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
   if (!(mu > 1e-3 * mu_floor)) mu = mu_floor;
   const Exit e = run.Follow(problem, bar, y, mu, false, base);
   res.mu = mu;
-  if (check_unbounded && e != Exit::kTarget) {
+  if (e == Exit::kTarget || run.best_X.empty()) {
+    if (!run.X.empty()) FillPoint(problem, y, run.X, res);
+  } else {
+    FillPoint(problem, run.best_y, run.best_X, res);  // the best corrected point seen on the path
+  }
+  // A point that meets the optimal tolerances is a near-feasible primal-dual
+  // pair with a tiny gap: the primal cannot be unbounded, so the search for
+  // a recession direction (a whole second solve) is skipped.
+  const bool solved = res.dimacs_valid && res.dimacs.Within(options.optimal_tolerance, options.cone_tolerance);
+  if (check_unbounded && e != Exit::kTarget && !solved) {
     // The run ended without an optimum: look for a proof of unboundedness.
     Eigen::VectorXd d;
     double lmin_rel = 0.0;
@@ -506,6 +515,11 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
     const bool found = FindRecessionDirection(problem, options, d, lmin_rel, extra);
     res.iterations += extra;
     if (found) {
+      res.Z.clear();
+      res.X.clear();
+      res.dual_objective = std::numeric_limits<double>::quiet_NaN();
+      res.dimacs = DimacsErrors{};
+      res.dimacs_valid = false;
       res.status = Status::kDualInfeasible;
       res.dual_infeasibility_certificate = d;
       res.y = y;
@@ -514,11 +528,6 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
                     "), cᵀd = −1, so no feasible X exists";
       return finish();
     }
-  }
-  if (e == Exit::kTarget || run.best_X.empty()) {
-    if (!run.X.empty()) FillPoint(problem, y, run.X, res);
-  } else {
-    FillPoint(problem, run.best_y, run.best_X, res);  // the best corrected point seen on the path
   }
   if (res.dimacs_valid && res.dimacs.Within(options.optimal_tolerance, options.cone_tolerance)) {
     res.status = Status::kSolved;

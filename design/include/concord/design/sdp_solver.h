@@ -44,7 +44,9 @@
 //    estimate X (X ⪰ 0, F_i•X ≈ 0, tr X = 1) reaches F_0•X > 0 with
 //    ‖(F_i•X)_i‖₂ ≤ infeasibility_tolerance · F_0•X, that X is returned as
 //    the proof of primal infeasibility.
-//  * Dual infeasibility. When the trace bound stays active at R =
+//  * Dual infeasibility. Searched for only when phase II ends without its
+//    targets and its best point is not `optimal` (an optimal pair rules it
+//    out). When the trace bound stays active at R =
 //    trace_bound_max_factor · max(1, tr F(y₀)), d = (y − y₀) normalised to
 //    cᵀd = −1 is returned if λ_min(Σ d_i F_i) ≥ −infeasibility_tolerance ·
 //    ‖Σ d_i F_i‖_F (Σ d_i F_i ⪰ 0 and cᵀd < 0 prove no X is feasible).
