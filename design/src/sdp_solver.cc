@@ -106,6 +106,10 @@ struct Run {
       if (phase1) res.phase1_iterations += cr.iterations;
       res.ipopt_status = cr.ipopt_status;
       res.ipopt_status_name = cr.ipopt_status_name;
+      if (trace_) {
+        std::fprintf(stderr, "[sdp]  centring ph%d mu %.3e: %d Ipopt iterations, %s%s\n", phase1 ? 1 : 2, mu,
+                     cr.iterations, cr.ipopt_status_name.c_str(), feasible_found ? ", t < 0" : "");
+      }
       if (feasible_found) return Exit::kFeasibleFound;
       if (!bar.SetPoint(y)) {
         why = "lost strict feasibility";
@@ -193,9 +197,11 @@ struct Run {
       const bool bound_active = std::isfinite(bar.trace_bound()) && bar.slack_trace() < 0.1 * bar.trace_bound();
       // It is judged once the path is otherwise done (μ·n below the gap target).
       const bool path_done = mu * bar.degree() <= opt.target_gap * (1.0 + std::abs(p.c.dot(y)));
-      // A bound that binds (s → 0 with μ, control4) is grown at once.
+      // A bound that binds (s → 0 with μ, control4) is grown at once; so in
+      // phase I (growing a merely active bound there sends the phase-I point,
+      // and phase II's start, far out: 30-50 extra Newton steps on truss*).
       const bool bound_matters =
-          phase1 || bar.slack_trace() < 1e-3 * bar.trace_bound() ||
+          bar.slack_trace() < 1e-3 * bar.trace_bound() ||
           (path_done && mu * bar.trace_F().norm() / bar.slack_trace() > 0.1 * opt.target_feasibility * c1);
       if (bound_active && bound_matters) {
         if (bar.trace_bound() < opt.trace_bound_max_factor * trace_base) {
