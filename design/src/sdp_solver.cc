@@ -44,7 +44,13 @@ SdpProblem PhaseOneProblem(const SdpProblem& p, double tau) {
   return q;
 }
 
-enum class Exit { kTarget, kFeasibleFound, kPrimalInfeasible, kUnbounded, kIterationLimit, kFailure };
+enum class Exit { kTarget, kFeasibleFound, kPrimalInfeasible, kUnbounded, kIterationLimit, kFailure, kStalled };
+
+// Phase II ends when its best point meets the optimal tolerances and this
+// many barrier updates in a row have not improved it (control3/4: rounding
+// in F_i•X grows as μ shrinks, and the retries that followed took ~90
+// Newton steps without a better point).
+constexpr int kStallUpdates = 3;
 
 struct Run {
   const SdpSolverOptions& opt;
@@ -57,6 +63,8 @@ struct Run {
   double best_score = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_y;
   Blocks best_X;
+  bool best_optimal = false;  // the best point meets the optimal tolerances
+  int since_best = 0;         // phase-II barrier updates since the best point improved
   bool trace_ = std::getenv("CONCORD_SDP_TRACE") != nullptr;
   std::unique_ptr<internal::DualProjection> proj;  // built on first use (phase II)
 
@@ -95,6 +103,11 @@ struct Run {
         why = "time limit";
         return Exit::kIterationLimit;
       }
+      if (!phase1 && best_optimal && since_best >= kStallUpdates) {
+        why = "best point optimal, not improved in " + std::to_string(kStallUpdates) + " barrier updates";
+        return Exit::kStalled;
+      }
+      if (!phase1) ++since_best;
       ++res.outer_iterations;
       bar.set_mu(mu);
       // Ipopt's own test (on ‖∇f_μ/μ‖_∞) only as a backstop: the decrement test ends a centring.
@@ -255,6 +268,8 @@ struct Run {
           zscale = std::sqrt(zscale);
           if (!(score >= best_score) && MinEigenvalue(Z) > 2.2e-16 * zscale) {
             best_score = score, best_y = y, best_X = X;
+            best_optimal = d.Within(opt.optimal_tolerance, opt.cone_tolerance);
+            since_best = 0;
           }
         }
         double xz = 0.0;
@@ -430,6 +445,8 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
           std::numeric_limits<double>::infinity(),
           {},
           {},
+          false,
+          0,
           std::getenv("CONCORD_SDP_TRACE") != nullptr,
           nullptr};
   const int m = problem.num_variables();

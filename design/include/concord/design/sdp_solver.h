@@ -35,7 +35,10 @@
 //    d = −H⁻¹c (dy/dμ = H⁻¹c/μ), the solver steps from y + Δ by β·d with
 //    β = min(1 − min_mu_ratio, step_fraction · α_max) (α_max: largest step to
 //    the boundary along d) and sets μ ← (1 − β) μ; Ipopt then re-centres.
-//  * Stop (phase II). When that X is PSD and err1, |err5|, err6 ≤ the targets.
+//  * Stop (phase II). When that X is PSD and err1, |err5|, err6 ≤ the targets,
+//    or when the best point (below) meets the optimal tolerances and three
+//    barrier updates in a row have not improved it (rounding in F_i•X grows
+//    as μ shrinks: control3/4).
 //    A run that ends otherwise reports the best point seen whose λ_min(F(y))
 //    exceeds the rounding bound ε‖Σ|y_i||F_i| + |F_0|‖_F.
 //  * Phase I. If F(0) is not positive definite, the same loop runs on
