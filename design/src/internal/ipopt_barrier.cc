@@ -144,6 +144,11 @@ IpoptCentring::IpoptCentring() : impl_(std::make_unique<Impl>()) {
   o.SetNumericValue("compl_inf_tol", 1.0);
   o.SetStringValue("mu_strategy", "monotone");
   o.SetIntegerValue("acceptable_iter", 1000000);  // only the strict test ends a centring
+  // MUMPS' workspace beyond its estimate (Ipopt's default 1000%). MUMPS
+  // allocates it at every factorisation; on the small SDPLIB instances
+  // allocating and faulting in 11x the needed memory took a third of the
+  // run. Ipopt doubles it and refactors if MUMPS reports too little.
+  o.SetIntegerValue("mumps_mem_percent", 20);
   impl_->app->Initialize();
 }
 
