@@ -44,7 +44,13 @@ SdpProblem PhaseOneProblem(const SdpProblem& p, double tau) {
   return q;
 }
 
-enum class Exit { kTarget, kFeasibleFound, kPrimalInfeasible, kUnbounded, kIterationLimit, kFailure };
+enum class Exit { kTarget, kFeasibleFound, kPrimalInfeasible, kUnbounded, kIterationLimit, kFailure, kStalled };
+
+// Phase II ends when its best point meets the optimal tolerances and this
+// many barrier updates in a row have not improved it (control3/4: rounding
+// in F_i•X grows as μ shrinks, and the retries that followed took ~90
+// Newton steps without a better point).
+constexpr int kStallUpdates = 3;
 
 struct Run {
   const SdpSolverOptions& opt;
@@ -57,6 +63,8 @@ struct Run {
   double best_score = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_y;
   Blocks best_X;
+  bool best_optimal = false;  // the best point meets the optimal tolerances
+  int since_best = 0;         // phase-II barrier updates since the best point improved
   bool trace_ = std::getenv("CONCORD_SDP_TRACE") != nullptr;
   std::unique_ptr<internal::DualProjection> proj;  // built on first use (phase II)
 
@@ -95,6 +103,11 @@ struct Run {
         why = "time limit";
         return Exit::kIterationLimit;
       }
+      if (!phase1 && best_optimal && since_best >= kStallUpdates) {
+        why = "best point optimal, not improved in " + std::to_string(kStallUpdates) + " barrier updates";
+        return Exit::kStalled;
+      }
+      if (!phase1) ++since_best;
       ++res.outer_iterations;
       bar.set_mu(mu);
       // Ipopt's own test (on ‖∇f_μ/μ‖_∞) only as a backstop: the decrement test ends a centring.
@@ -106,6 +119,10 @@ struct Run {
       if (phase1) res.phase1_iterations += cr.iterations;
       res.ipopt_status = cr.ipopt_status;
       res.ipopt_status_name = cr.ipopt_status_name;
+      if (trace_) {
+        std::fprintf(stderr, "[sdp]  centring ph%d mu %.3e: %d Ipopt iterations, %s%s\n", phase1 ? 1 : 2, mu,
+                     cr.iterations, cr.ipopt_status_name.c_str(), feasible_found ? ", t < 0" : "");
+      }
       if (feasible_found) return Exit::kFeasibleFound;
       if (!bar.SetPoint(y)) {
         why = "lost strict feasibility";
@@ -200,7 +217,9 @@ struct Run {
       const bool bound_active = std::isfinite(bar.trace_bound()) && bar.slack_trace() < 0.1 * bar.trace_bound();
       // It is judged once the path is otherwise done (μ·n below the gap target).
       const bool path_done = mu * bar.degree() <= opt.target_gap * (1.0 + std::abs(p.c.dot(y)));
-      // A bound that binds (s → 0 with μ, control4) is grown at once.
+      // A bound that binds (s → 0 with μ, control4) is grown at once; so in
+      // phase I (growing a merely active bound there sends the phase-I point,
+      // and phase II's start, far out: 30-50 extra Newton steps on truss*).
       const bool bound_matters =
           bar.slack_trace() < 1e-3 * bar.trace_bound() ||
           (path_done && mu * bar.trace_F().norm() / bar.slack_trace() > 0.1 * opt.target_feasibility * c1);
@@ -256,6 +275,8 @@ struct Run {
           zscale = std::sqrt(zscale);
           if (!(score >= best_score) && MinEigenvalue(Z) > 2.2e-16 * zscale) {
             best_score = score, best_y = y, best_X = X;
+            best_optimal = d.Within(opt.optimal_tolerance, opt.cone_tolerance);
+            since_best = 0;
           }
         }
         double xz = 0.0;
@@ -432,6 +453,8 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
           std::numeric_limits<double>::infinity(),
           {},
           {},
+          false,
+          0,
           std::getenv("CONCORD_SDP_TRACE") != nullptr,
           nullptr};
   const int m = problem.num_variables();
@@ -520,7 +543,16 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
   if (!(mu > 1e-3 * mu_floor)) mu = mu_floor;
   const Exit e = run.Follow(problem, bar, y, mu, false, base);
   res.mu = mu;
-  if (check_unbounded && e != Exit::kTarget) {
+  if (e == Exit::kTarget || run.best_X.empty()) {
+    if (!run.X.empty()) FillPoint(problem, y, run.X, res);
+  } else {
+    FillPoint(problem, run.best_y, run.best_X, res);  // the best corrected point seen on the path
+  }
+  // A point that meets the optimal tolerances is a near-feasible primal-dual
+  // pair with a tiny gap: the primal cannot be unbounded, so the search for
+  // a recession direction (a whole second solve) is skipped.
+  const bool solved = res.dimacs_valid && res.dimacs.Within(options.optimal_tolerance, options.cone_tolerance);
+  if (check_unbounded && e != Exit::kTarget && !solved) {
     // The run ended without an optimum: look for a proof of unboundedness.
     Eigen::VectorXd d;
     double lmin_rel = 0.0;
@@ -528,6 +560,11 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
     const bool found = FindRecessionDirection(problem, options, d, lmin_rel, extra);
     res.iterations += extra;
     if (found) {
+      res.Z.clear();
+      res.X.clear();
+      res.dual_objective = std::numeric_limits<double>::quiet_NaN();
+      res.dimacs = DimacsErrors{};
+      res.dimacs_valid = false;
       res.status = Status::kDualInfeasible;
       res.dual_infeasibility_certificate = d;
       res.y = y;
@@ -536,11 +573,6 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
                     "), cᵀd = −1, so no feasible X exists";
       return finish();
     }
-  }
-  if (e == Exit::kTarget || run.best_X.empty()) {
-    if (!run.X.empty()) FillPoint(problem, y, run.X, res);
-  } else {
-    FillPoint(problem, run.best_y, run.best_X, res);  // the best corrected point seen on the path
   }
   if (res.dimacs_valid && res.dimacs.Within(options.optimal_tolerance, options.cone_tolerance)) {
     res.status = Status::kSolved;

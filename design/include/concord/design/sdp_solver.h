@@ -35,7 +35,10 @@
 //    d = −H⁻¹c (dy/dμ = H⁻¹c/μ), the solver steps from y + Δ by β·d with
 //    β = min(1 − min_mu_ratio, step_fraction · α_max) (α_max: largest step to
 //    the boundary along d) and sets μ ← (1 − β) μ; Ipopt then re-centres.
-//  * Stop (phase II). When that X is PSD and err1, |err5|, err6 ≤ the targets.
+//  * Stop (phase II). When that X is PSD and err1, |err5|, err6 ≤ the targets,
+//    or when the best point (below) meets the optimal tolerances and three
+//    barrier updates in a row have not improved it (rounding in F_i•X grows
+//    as μ shrinks: control3/4).
 //    A run that ends otherwise reports the best point seen whose λ_min(F(y))
 //    exceeds the rounding bound ε‖Σ|y_i||F_i| + |F_0|‖_F.
 //  * Phase I. If F(0) is not positive definite, the same loop runs on
@@ -46,7 +49,9 @@
 //    estimate X (X ⪰ 0, F_i•X ≈ 0, tr X = 1) reaches F_0•X > 0 with
 //    ‖(F_i•X)_i‖₂ ≤ infeasibility_tolerance · F_0•X, that X is returned as
 //    the proof of primal infeasibility.
-//  * Dual infeasibility. When the trace bound stays active at R =
+//  * Dual infeasibility. Searched for only when phase II ends without its
+//    targets and its best point is not `optimal` (an optimal pair rules it
+//    out). When the trace bound stays active at R =
 //    trace_bound_max_factor · max(1, tr F(y₀)), d = (y − y₀) normalised to
 //    cᵀd = −1 is returned if λ_min(Σ d_i F_i) ≥ −infeasibility_tolerance ·
 //    ‖Σ d_i F_i‖_F (Σ d_i F_i ⪰ 0 and cᵀd < 0 prove no X is feasible).
