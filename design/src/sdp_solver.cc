@@ -134,10 +134,6 @@ struct Run {
         why = "Hessian not positive definite";
         return Exit::kFailure;
       }
-      if (trace_)
-        std::fprintf(stderr, "[sdp] centre ph%d mu %.3e ipopt %d %s dec %.3e t %.3e R %.2e s %.2e |y| %.2e\n",
-                     phase1 ? 1 : 2, mu, cr.iterations, cr.ipopt_status_name.c_str(), decrement, y(m - 1),
-                     bar.trace_bound(), bar.slack_trace(), y.norm());
       failures = decrement <= theta ? 0 : failures + 1;
       if (failures >= 3) {
         why = "Ipopt centring failed three times in a row (" + cr.ipopt_status_name + ")";
