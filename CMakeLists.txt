@@ -1,4 +1,4 @@
-# Concord — the one build. See ../shared/design/ARCHITECTURE.md.
+# Concord — the one build. Layout and data flow: README.md ("Layout").
 cmake_minimum_required(VERSION 3.22)
 project(concord VERSION 0.1.0 LANGUAGES CXX)
 
@@ -15,8 +15,8 @@ option(CONCORD_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 option(CONCORD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BUILD_SHARED_LIBS "Build the concord libraries as shared libraries" ON)
 option(CONCORD_WERROR "Treat compiler warnings as errors (on in CI)" ON)
-set(CONCORD_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data"
-    CACHE PATH "Public accuracy suites (SDPLIB, CAREX/DAREX, Maros-Meszaros); see ../shared/data/README.md")
+set(CONCORD_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
+    CACHE PATH "Public accuracy suites (SDPLIB, CAREX/DAREX, Maros-Meszaros); see tests/data/README.md")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
@@ -105,7 +105,7 @@ if(CONCORD_BUILD_TESTS)
   file(GLOB_RECURSE concord_test_support CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/support/*.cc")
   add_library(concord_test_support STATIC ${concord_test_support} ${CMAKE_CURRENT_SOURCE_DIR}/tests/support/checkers.h)
   set_target_properties(concord_test_support PROPERTIES LINKER_LANGUAGE CXX)
-  # Tests may reach private helpers as "design/src/internal/....h".
+  # Tests may reach private helpers as "design/src/internal/<name>.h".
   target_include_directories(concord_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(concord_test_support PUBLIC Eigen3::Eigen GTest::gtest concord_warnings)
   target_compile_definitions(concord_test_support PUBLIC
@@ -130,8 +130,10 @@ if(CONCORD_BUILD_TESTS)
     if(module STREQUAL "tools")
       set(module problems)
     endif()
-    target_link_libraries(${tgt} PRIVATE concord_test_support GTest::gtest_main concord::${module}
-                          nlohmann_json::nlohmann_json)
+    target_link_libraries(${tgt} PRIVATE concord_test_support GTest::gtest_main nlohmann_json::nlohmann_json)
+    if(TARGET concord::${module})  # tests/repository checks files, no module
+      target_link_libraries(${tgt} PRIVATE concord::${module})
+    endif()
     file(READ "${src}" test_text)
     if(module STREQUAL "problems" OR dir MATCHES "^tools" OR test_text MATCHES "RunConcord")
       add_dependencies(${tgt} concord)  # these suites run the command-line tool

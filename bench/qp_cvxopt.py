@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""cvxopt's solvers.qp on QPs exported in MMQP-text v1 (../shared/data/README.md).
+"""cvxopt's solvers.qp on QPs exported in MMQP-text v1 (tests/data/README.md).
 
 Usage: qp_cvxopt.py [--tight] FILE.qp ...
 Prints one line per file: name, status, objective, wall time of solvers.qp (s,

@@ -1,4 +1,4 @@
-// Riccati solvers against scipy on the real cases of ../shared/data/riccati/:
+// Riccati solvers against scipy on the real cases of tests/data/riccati/:
 // time per case (median of 5 runs, 1 run for n > 200) for Concord and for
 // scipy (/usr/bin/python3 with Debian's python3-scipy, timed by
 // bench/riccati_vs_scipy.py in the same run on the same matrices), both

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Times scipy.linalg.solve_continuous_are / solve_discrete_are on the real
-cases of ../shared/data/riccati/ and prints one JSON object
+cases of tests/data/riccati/ and prints one JSON object
 {name: {"time_s": median wall time, "rel_residual": ||Res||_F/||X||_F (double),
 "runs": k, "X": scipy's solution}}; the C++ side evaluates both solutions'
 residuals with the same long-double evaluator.

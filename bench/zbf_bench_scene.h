@@ -105,7 +105,7 @@ inline double Now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-// Writes a QP in the "MMQP-text v1" format of ../shared/data/README.md.
+// Writes a QP in the "MMQP-text v1" format of tests/data/README.md.
 inline void WriteMmqp(const online::SparseQpProblem& qp, const std::string& path, const std::string& name) {
   std::ofstream out(path);
   out.precision(17);

@@ -1,3 +1,4 @@
+# Method: Y. Sun, Consensus Control of Multi-Agent Systems Under Constraints, PhD thesis, The University of Adelaide, 2022, Chapter 3.
 # Chapter 3 method on third-order agents (n = 3), to show that the
 # event-triggered adaptive backstepping controller is not limited to the
 # manipulator's n = 2. Not a thesis example: every number here is a CHOICE.

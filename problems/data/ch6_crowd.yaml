@@ -1,3 +1,4 @@
+# Method: Y. Sun, Consensus Control of Multi-Agent Systems Under Constraints, PhD thesis, The University of Adelaide, 2022, Chapter 6.
 # Chapter 6 crowd scenario: 200 robots with random starts and random goals in the
 # square [-5.0, 5.0]^2 m (seed 200), starts and goals each at least 0.4 m apart.
 # CHOICE: gamma = 1.0; horizon 90 s; goal_tolerance 0.1 m. Everything else as Section 6.4.

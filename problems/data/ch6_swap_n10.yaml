@@ -1,3 +1,4 @@
+# Method: Y. Sun, Consensus Control of Multi-Agent Systems Under Constraints, PhD thesis, The University of Adelaide, 2022, Chapter 6.
 # Chapter 6 scaling scenario: 10 robots on a circle of radius 1.5 m swap to
 # the antipodal points (leader at the origin, offset delta_i = -p_i(0)).
 # CHOICE: angular jitter of +-0.2 slot (seed 10) breaks the perfect symmetry that

@@ -1,8 +1,9 @@
+# Source: Y. Sun, Consensus Control of Multi-Agent Systems Under Constraints, PhD thesis, The University of Adelaide, 2022, Chapter 2, Section 2.4.
 # Chapter 2, Section 2.4: six two-stage chemical reactors (2.31) with a
 # time-varying state delay and a disturbance, on the ring of Fig. 2.1,
 # event-triggered integral sliding-mode scaled consensus (Theorem 2.1).
 # Format: docs/problem_format.md. Choices the thesis leaves open are marked
-# "CHOICE" (see ../shared/thesis/NOTES.md).
+# "CHOICE" (see docs/thesis_notes.md).
 name: thesis_ch2
 chapter: 2
 description: >-
@@ -22,7 +23,7 @@ model:
   B:  [[0.0], [0.12]]
   D:  [[0.05], [0.09]]
   # CHOICE: D is 2x1 but two signals w_i1 = |sin k|, w_i2 = |cos k| are
-  # given; one channel, w_i(k) = |sin k| (NOTES.md pins this for (2.19)).
+  # given; one channel, w_i(k) = |sin k| (docs/thesis_notes.md pins this for (2.19)).
   disturbance: [abs_sin_k]
   # d(k) = |sin k| is real; CHOICE: d(k) = round(|sin k|) in {0, 1} steps,
   # delay_max_steps = floor(tau_M) = 1.
@@ -60,12 +61,12 @@ controller:
   Omega: [[0.2]]            # CHOICE: reaching-law gain of (2.28)
   phi: 1.0                  # CHOICE: boundary layer of sat(.) in (2.28)
   disturbance_bound: 1.0    # CHOICE: omega_bar, |w_i(k)| = |sin k| <= 1 (Assumption 2.2)
-  thesis_K: [[-0.3525, 0.1705]]   # printed in Section 2.4 (not reproduced, NOTES.md)
+  thesis_K: [[-0.3525, 0.1705]]   # printed in Section 2.4 (not reproduced, docs/thesis_notes.md)
   thesis_gamma: 0.17
 
 design:
   epsilon: 0.8        # threshold of Section 2.4
   tau_max: 1.0        # tau_M = 1 of Section 2.4
-  M: pseudo_inverse   # CHOICE: M = (B^T B)^-1 B^T (NOTES.md)
+  M: pseudo_inverse   # CHOICE: M = (B^T B)^-1 B^T (docs/thesis_notes.md)
   eigenvalues: extreme   # lambda_1 = 1 and lambda_5 = 4 of the ring
   search_evaluations: 60  # CHOICE: NLopt evaluations per gain search (each 1-2 SDP solves)

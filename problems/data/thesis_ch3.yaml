@@ -1,8 +1,9 @@
+# Source: Y. Sun, Consensus Control of Multi-Agent Systems Under Constraints, PhD thesis, The University of Adelaide, 2022, Chapter 3, Section 3.5.
 # Chapter 3, Section 3.5: four robotic manipulators (3.49) behind
 # backlash-like hysteresis (3.50), complete digraph (Fig. 3.3 is missing),
 # event-triggered adaptive backstepping leaderless consensus (3.38).
 # Format: docs/problem_format.md. "CHOICE" marks what the thesis leaves open
-# (../shared/thesis/NOTES.md).
+# (docs/thesis_notes.md).
 name: thesis_ch3
 chapter: 3
 description: >-
@@ -46,7 +47,7 @@ controller:
   epsilon: 0.5           # epsilon_i = 0.5 (= delta_i of (3.29) = sigma_i of (3.38))
   eta0: 0.2              # eta_i(t) = 0.2 exp(-0.01 t)
   eta_decay: 0.01
-  include_dalpha_dz: true   # CHOICE: add the term the derivatives leave out (NOTES.md)
+  include_dalpha_dz: true   # CHOICE: add the term the derivatives leave out (docs/thesis_notes.md)
   dwell_time_s: 0.0         # the thesis' rule: no dwell time
   periodic_period_s: 0.001  # CHOICE: periodic sampling at 1 ms for "periodic_updates"
   event_time_tolerance_s: 1.0e-9

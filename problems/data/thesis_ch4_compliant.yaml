@@ -1,3 +1,4 @@
+# Source: Y. Sun, Consensus Control of Multi-Agent Systems Under Constraints, PhD thesis, The University of Adelaide, 2022, Chapter 4, Section 4.4.
 # Chapter 4, Section 4.4: four two-stage chemical reactors (4.44) with
 # actuator faults after 5 s, RBFNN fault-tolerant leader-follower consensus
 # under the asymmetric output constraint -2.2 < x_{i,1} < 2.
@@ -17,7 +18,7 @@ description: >-
 
 time:
   step_s: 0.01     # CHOICE: output samples every 10 ms (error-controlled integration in between)
-  horizon_s: 30    # CHOICE: the thesis gives no horizon (NOTES.md: at least 30 s)
+  horizon_s: 30    # CHOICE: the thesis gives no horizon (docs/thesis_notes.md: at least 30 s)
 
 model:
   kind: reactor_ch4
@@ -70,4 +71,4 @@ controller:
   kappa: 0.01       # kappa_i = delta_i = epsilon_i = 0.01
   delta: 0.01
   epsilon: 0.01
-  rbf: {nodes: 41, lower: -2.0, upper: 2.0, width: 0.1, layout: diagonal}   # diagonal centres: NOTES.md
+  rbf: {nodes: 41, lower: -2.0, upper: 2.0, width: 0.1, layout: diagonal}   # diagonal centres: docs/thesis_notes.md

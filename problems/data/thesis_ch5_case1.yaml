@@ -1,3 +1,4 @@
+# Source: Y. Sun, Consensus Control of Multi-Agent Systems Under Constraints, PhD thesis, The University of Adelaide, 2022, Chapter 5, Section 5.4.
 # Chapter 5, Section 5.4, case 1: four square MIMO strict-feedback agents
 # with unknown control directions (Nussbaum gain) and time-varying
 # asymmetric output constraints (5.32). Fig. 5.4 (graph) is missing.
@@ -11,8 +12,8 @@ description: >-
   from zeta(0) = 3.1 pi.
 
 time:
-  step_s: 0.001    # CHOICE: output samples every 1 ms (the start is violent, NOTES.md)
-  horizon_s: 30    # CHOICE: the thesis gives no horizon (NOTES.md: at least 30 s)
+  step_s: 0.001    # CHOICE: output samples every 1 ms (the start is violent, docs/thesis_notes.md)
+  horizon_s: 30    # CHOICE: the thesis gives no horizon (docs/thesis_notes.md: at least 30 s)
 
 model:
   kind: mimo_strict_feedback

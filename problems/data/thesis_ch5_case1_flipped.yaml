@@ -1,3 +1,4 @@
+# Source: Y. Sun, Consensus Control of Multi-Agent Systems Under Constraints, PhD thesis, The University of Adelaide, 2022, Chapter 5, Section 5.4.
 # Issue 9, "unknown directions for real": Section 5.4 case 1 (thesis_ch5_case1.yaml)
 # with the sign of agent 0's control gain flipped, g_{0,1} = -diag(1 + x11^2, 1 + x12^2).
 # The controller is not told: its section is identical to the nominal file's.
@@ -17,8 +18,8 @@ description: >-
   from zeta(0) = 3.1 pi.
 
 time:
-  step_s: 0.001    # CHOICE: output samples every 1 ms (the start is violent, NOTES.md)
-  horizon_s: 30    # CHOICE: the thesis gives no horizon (NOTES.md: at least 30 s)
+  step_s: 0.001    # CHOICE: output samples every 1 ms (the start is violent, docs/thesis_notes.md)
+  horizon_s: 30    # CHOICE: the thesis gives no horizon (docs/thesis_notes.md: at least 30 s)
 
 model:
   kind: mimo_strict_feedback

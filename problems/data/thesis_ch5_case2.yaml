@@ -1,3 +1,4 @@
+# Source: Y. Sun, Consensus Control of Multi-Agent Systems Under Constraints, PhD thesis, The University of Adelaide, 2022, Chapter 5, Section 5.4.
 # Chapter 5, Section 5.4, case 2: four non-square (2 outputs, 3 inputs) MIMO
 # strict-feedback agents with unknown control directions and time-varying
 # asymmetric output constraints. Fig. 5.4 (graph) is missing.
@@ -13,7 +14,7 @@ description: >-
   invertible). Filter, Nussbaum and zeta(0) from case 1 (not given for case 2).
 
 time:
-  step_s: 0.001    # CHOICE: output samples every 1 ms (stiff: NOTES.md)
+  step_s: 0.001    # CHOICE: output samples every 1 ms (stiff: docs/thesis_notes.md)
   horizon_s: 30    # CHOICE: the thesis gives no horizon
 
 model:

@@ -1,8 +1,9 @@
+# Source: Y. Sun, Consensus Control of Multi-Agent Systems Under Constraints, PhD thesis, The University of Adelaide, 2022, Chapter 6, Section 6.4.
 # Chapter 6, Section 6.4: two mobile robots (planar double integrators (6.1))
 # tracking a set-point with the LQR consensus law (6.3), made safe by the
 # distributed ZBF (6.15) through the per-agent QP (6.24), with two static
 # obstacles. Format: docs/problem_format.md. "CHOICE" marks what the thesis
-# leaves open (../shared/thesis/NOTES.md).
+# leaves open (docs/thesis_notes.md).
 name: thesis_ch6
 chapter: 6
 description: >-
@@ -13,7 +14,7 @@ description: >-
   close to a robot's straight path to its goal.
 
 time:
-  step_s: 0.01     # CHOICE: control period 0.01 s (zero-order hold), NOTES.md
+  step_s: 0.01     # CHOICE: control period 0.01 s (zero-order hold), docs/thesis_notes.md
   horizon_s: 30    # CHOICE: long enough to arrive and settle
 
 model:
@@ -42,7 +43,7 @@ controller:
   safety_distance: 0.1   # D_s = 0.1 m
   gamma: 0.1             # gamma of (6.18)
   # CHOICE: formation offsets delta_i (the barrier keeps the robots D_s apart,
-  # so they cannot all reach x_r, NOTES.md): goals (0.35, -1.0) and (-0.15, -1.0).
+  # so they cannot all reach x_r, docs/thesis_notes.md): goals (0.35, -1.0) and (-0.15, -1.0).
   offsets: [[0.25, 0.0], [-0.25, 0.0]]
   # CHOICE: obstacle 1 about 0.03 m beside robot 1's straight path
   # (0.52, 0.95) -> (0.35, -1.0); obstacle 2 beside robot 2's path

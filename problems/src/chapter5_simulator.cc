@@ -60,7 +60,7 @@
 //  * max_abs_input: max |u_{i,j}| over agents, entries, accepted steps and samples;
 //  * finite: the run reached the horizon and every sample is finite;
 //  * rbf_max_theta_hat / rbf_max_term: the network's contribution, max θ̂_{i,m}
-//    and max ½ θ̂_{i,m} ‖φ_{i,m}‖² (NOTES.md: ≈ 0 with the printed width).
+//    and max ½ θ̂_{i,m} ‖φ_{i,m}‖² (docs/thesis_notes.md: ≈ 0 with the printed width).
 //
 // The known factor g_{p1} of case 2 comes from `controller.g_p1` (the
 // scenario file states the factorisation chosen).

@@ -1,4 +1,4 @@
-// CARE/DARE solvers against the 80 public cases in ../shared/data/riccati/
+// CARE/DARE solvers against the 80 public cases in tests/data/riccati/
 // (CAREX/DAREX v2.0 from SLICOT BB01AD/BB02AD, scipy's test_solvers.py
 // cases). Thresholds come from reference_solver_runs.tsv (scipy 1.10.1 and
 // Octave 7.3 + control 3.4, i.e. SLICOT), read here, never copied by hand:
@@ -263,7 +263,7 @@ TEST(RiccatiFailure, UnreachableUnstableModeCommandLine) {
 // Chapter 6, (6.25)–(6.27): planar double integrator, Q = diag(0.05, 0.05,
 // 1, 1), R = I. Each axis decouples into ẍ = u with q₁ = 0.05, q₂ = 1, r = 1,
 // whose LQR gain is k₁ = √q₁ = 0.2236068, k₂ = √(q₂ + 2√q₁) = 1.2030019
-// (NOTES.md: checked independently; matches the thesis).
+// (docs/thesis_notes.md: checked independently; matches the thesis).
 TEST(RiccatiThesis, Chapter6Gain) {
   Mat A = Mat::Zero(4, 4), B = Mat::Zero(4, 2);
   A.topRightCorner(2, 2).setIdentity();

@@ -1,4 +1,4 @@
-// The SDP barrier solver against SDPLIB 1.2 (../shared/data/sdplib): VSDP's
+// The SDP barrier solver against SDPLIB 1.2 (tests/data/sdplib): VSDP's
 // rigorous bounds, the CSDP/SDPA runs in reference_solver_runs.tsv, and
 // certificates of infeasibility re-checked here with dense linear algebra.
 #include "concord/design/sdp_solver.h"

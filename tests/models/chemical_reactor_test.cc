@@ -41,7 +41,7 @@ TEST(ChemicalReactor, DiscretisationReproducesPrinted231ExceptTheCouplingEntry) 
   EXPECT_TRUE(MatricesNear(d.B, printed.B, 0.005));
   EXPECT_TRUE(MatricesNear(d.D, printed.D, 0.005));
 
-  // Both facts about the (1,2) entry (NOTES.md): the discretisation gives
+  // Both facts about the (1,2) entry (docs/thesis_notes.md): the discretisation gives
   // T(1 − R2)/V1 = 0.7, the thesis prints 0.65.
   EXPECT_NEAR(d.A(0, 1), 0.7, 1e-12);
   EXPECT_DOUBLE_EQ(printed.A(0, 1), 0.65);

@@ -151,7 +151,7 @@ TEST(AdaptiveBacksteppingNetwork, FirstEventsAgreeWithFineFixedStepSimulation) {
 }
 
 TEST(AdaptiveBacksteppingNetwork, ThesisScenarioApproachesConsensusWithFewUpdates) {
-  // Horizon 40 s (the thesis states none; NOTES.md: at least 30 s).
+  // Horizon 40 s (the thesis states none; docs/thesis_notes.md: at least 30 s).
   auto agents = ThesisAgents();
   AdaptiveBacksteppingNetworkOptions o;
   o.horizon_s = 40.0;
@@ -160,7 +160,7 @@ TEST(AdaptiveBacksteppingNetwork, ThesisScenarioApproachesConsensusWithFewUpdate
   ASSERT_EQ(r.status, Status::kSolved) << r.Summary();
   EXPECT_TRUE(r.all_finite);
   EXPECT_EQ(r.controller_failures, 0);
-  // Initial spread of the outputs is 0.9 rad (−0.4 … 0.5); NOTES.md: the spread
+  // Initial spread of the outputs is 0.9 rad (−0.4 … 0.5); docs/thesis_notes.md: the spread
   // stalls around 1e-4–1e-3 rad under gravity until η_i has decayed.
   EXPECT_LT(r.final_output_disagreement, 5e-3) << r.Summary();
   EXPECT_LT(r.max_output_disagreement_last_second, 5e-3) << r.Summary();
@@ -177,7 +177,7 @@ TEST(AdaptiveBacksteppingNetwork, ThesisScenarioApproachesConsensusWithFewUpdate
   }
   EXPECT_GT(off_grid, 0);
 
-  // As printed (without (∂α_{i,1}/∂z_i) ż_i): also converges (NOTES.md).
+  // As printed (without (∂α_{i,1}/∂z_i) ż_i): also converges (docs/thesis_notes.md).
   for (auto& a : agents) a.controller.include_auxiliary_derivative = false;
   const auto q = SimulateAdaptiveBacksteppingNetwork(models::MakeComplete(4, true), agents, o);
   std::printf("thesis ch3, as printed:     %s\n", q.Summary().c_str());

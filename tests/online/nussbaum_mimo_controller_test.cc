@@ -198,7 +198,7 @@ struct ClosedLoopOutcome {
 };
 
 // One agent pinned to the leader (b = 1), closed loop integrated with
-// error control (the start is violent: NOTES.md).
+// error control (the start is violent: docs/thesis_notes.md).
 template <class Agent>
 ClosedLoopOutcome RunSingleAgent(const NussbaumMimoControllerOptions& o, const Agent& agent, const Eigen::Vector4d& x0,
                                  double horizon, models::AdaptiveMethod method) {
@@ -256,7 +256,7 @@ ClosedLoopOutcome RunSingleAgent(const NussbaumMimoControllerOptions& o, const A
 // Section 5.4 case 1 with one agent: the constraints hold, the output
 // tracks y_r, with the printed gain and with its sign flipped (the
 // controller is not told). Bound: RMS tracking error over the last 20 % of
-// a 20 s run below 5e-3 (NOTES.md reports ≈ 2e-4 settled for the network).
+// a 20 s run below 5e-3 (docs/thesis_notes.md reports ≈ 2e-4 settled for the network).
 TEST(NussbaumMimoController, SingleAgentCase1TracksWithinConstraintsForBothSigns) {
   for (double sign : {1.0, -1.0}) {
     const models::MimoSquareAgent agent({.gain_sign = sign});

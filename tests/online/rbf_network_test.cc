@@ -97,7 +97,7 @@ TEST(RbfNetwork, SquaredNormHasTheAnalyticValueOnAndOffTheDiagonal) {
   ASSERT_EQ(net.Setup(Layout(3, RbfCentreLayout::kDiagonal, 41, -2.0, 2.0, 0.1)), Status::kSolved);
   const double on[3] = {0.5, 0.5, 0.5};
   EXPECT_NEAR(net.SquaredNorm(on), 1.0 + 2.0 * std::exp(-6.0) + 2.0 * std::exp(-24.0), 1e-15);
-  // Off the diagonal the layer is nearly silent (NOTES.md, Chapter 5): at
+  // Off the diagonal the layer is nearly silent (docs/thesis_notes.md, Chapter 5): at
   // Z = (0.5, −0.5, 0.5) every centre is at least √(2/3) ≈ 0.82 away.
   const double off[3] = {0.5, -0.5, 0.5};
   double expected = 0.0;

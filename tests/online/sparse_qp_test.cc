@@ -1,5 +1,5 @@
 // The sparse (CHOLMOD) QP solver on the Maros–Mészáros subset in
-// ../shared/data/maros (objectives compared with optimal.tsv, read here) and
+// tests/data/maros (objectives compared with optimal.tsv, read here) and
 // against the exact dense 2-D solver on small separable instances.
 #include "concord/online/sparse_qp.h"
 
@@ -26,7 +26,7 @@ double ParseValue(const std::string& t) {
   return std::stod(t);
 }
 
-// Reads "MMQP-text v1" (../shared/data/README.md).
+// Reads "MMQP-text v1" (tests/data/README.md).
 SparseQpProblem ReadMaros(const std::string& path) {
   std::ifstream in(path);
   EXPECT_TRUE(in.good()) << path;

@@ -65,7 +65,7 @@ double HdotNumeric(const Eigen::Vector2d& pi, const Eigen::Vector2d& vi, const E
 }
 
 TEST(Zbf, CorrectedNeighbourRadiusMatchesNotes) {
-  // NOTES.md: about 4.98 m with α = 1, β = 0.5, γ = 0.1, D_s = 0.1:
+  // docs/thesis_notes.md: about 4.98 m with α = 1, β = 0.5, γ = 0.1, D_s = 0.1:
   // 0.1 + (∛40 + 1)²/4 = 4.98497...
   const double r = NeighbourRadius(0.1, 1.0, 1.0, 0.5, 0.5, 0.1);
   EXPECT_NEAR(r, 0.1 + std::pow(std::cbrt(40.0) + 1.0, 2) / 4.0, 1e-14);

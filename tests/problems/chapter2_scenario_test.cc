@@ -125,7 +125,7 @@ TEST_F(Chapter2Scenario, DesignJsonContractAndTheExportedSdpAgrees) {
               j["analysis_search"]["status"].get<std::string>().c_str(), j["analysis_search"]["gamma"].dump().c_str(),
               j["epsilon_max"]["epsilon"].dump().c_str(), j["epsilon_max"]["condition"].get<std::string>().c_str(),
               j["tau_max_max"]["tau_max"].dump().c_str());
-  // The thesis' ε = 0.8, τ_M = 1: (2.19) has no solution (NOTES.md).
+  // The thesis' ε = 0.8, τ_M = 1: (2.19) has no solution (docs/thesis_notes.md).
   EXPECT_EQ(j["lmi_2_19"]["status"], "infeasible");
   EXPECT_TRUE(j["lmi_2_19"]["gamma"].is_null());
   EXPECT_TRUE(j["lmi_2_19"]["K"].is_null());
@@ -207,7 +207,7 @@ TEST_F(Chapter2Scenario, ThesisGainRunsUncertified) {
   EXPECT_EQ(s["epsilon"].get<double>(), 0.8);
   std::printf("thesis K: exit %d, final_scaled_disagreement %s, max |x| %s\n", r.exit_code,
               s["final_scaled_disagreement"].dump().c_str(), s["max_abs_state"].dump().c_str());
-  // The printed K makes the λ = 4 mode unstable (ρ(A − 4BK) > 1, NOTES.md): the disagreement grows.
+  // The printed K makes the λ = 4 mode unstable (ρ(A − 4BK) > 1, docs/thesis_notes.md): the disagreement grows.
   EXPECT_GT(s["final_scaled_disagreement"].get<double>(), s["initial_scaled_disagreement"].get<double>());
 }
 

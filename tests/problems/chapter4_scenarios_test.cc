@@ -6,7 +6,7 @@
 //
 // Reference for the tracking error (an analysis, not a recorded run): the
 // printed RBF layout (41 diagonal centres of width 0.1) contributes almost
-// nothing (NOTES.md), so for agent 1 — the only one that hears the leader
+// nothing (docs/thesis_notes.md), so for agent 1 — the only one that hears the leader
 // (b_1 = 1, no in-neighbours, h = 1) — (4.14) reduces to
 // ψ x_{1,2} ≈ −(c_1 + 1/2) z_1 and, with x_{1,2} ≈ α_1 (c_2 = 11) and
 // z_1 = χ(x_{1,1}) − χ(y_r),

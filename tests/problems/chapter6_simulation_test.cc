@@ -74,7 +74,7 @@ TEST(Chapter6Simulation, ThesisScenarioIsSafeAndArrives) {
     EXPECT_LE(s["max_speed_observed"].get<double>(), 0.5 * (1 + 1e-9)) << qp;
     // The obstacles matter: some barrier became active (h well below its start).
     EXPECT_LT(s["min_barrier_obstacles"].get<double>(), 0.5) << qp;
-    // The gain is the one of (6.27) (NOTES.md: 0.2236068, 1.2030019).
+    // The gain is the one of (6.27) (docs/thesis_notes.md: 0.2236068, 1.2030019).
     EXPECT_NEAR(s["K"][0][0].get<double>(), 0.2236068, 1e-6);
     EXPECT_NEAR(s["K"][0][2].get<double>(), 1.2030019, 1e-6);
   }

@@ -1,12 +1,13 @@
 #include "support/checkers.h"
 
+#include <sys/wait.h>
+
 #include <Eigen/Eigenvalues>
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace concord::testing {
 
@@ -14,7 +15,7 @@ std::string DataPath(const std::string& relative) {
   const std::filesystem::path p = std::filesystem::path(CONCORD_DATA_DIR) / relative;
   if (!std::filesystem::exists(p)) {
     ADD_FAILURE() << "public test data missing: " << p
-                  << " (configure with -DCONCORD_DATA_DIR=<path to shared/data>)";
+                  << " (the suites ship in tests/data; -DCONCORD_DATA_DIR=<folder> points elsewhere)";
   }
   return p.string();
 }
@@ -26,14 +27,12 @@ std::string SourcePath(const std::string& relative) {
 ::testing::AssertionResult MatricesNear(const Eigen::Ref<const Eigen::MatrixXd>& a,
                                         const Eigen::Ref<const Eigen::MatrixXd>& b, double tol) {
   if (a.rows() != b.rows() || a.cols() != b.cols()) {
-    return ::testing::AssertionFailure() << "sizes differ: " << a.rows() << "x" << a.cols() << " vs " << b.rows()
-                                         << "x" << b.cols();
+    return ::testing::AssertionFailure() << "sizes differ: " << a.rows() << "x" << a.cols() << " vs " << b.rows() << "x"
+                                         << b.cols();
   }
   const double err = (a - b).cwiseAbs().maxCoeff();
   if (err <= tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "max |a-b| = " << err << " > " << tol << "\na =\n"
-                                       << a << "\nb =\n"
-                                       << b;
+  return ::testing::AssertionFailure() << "max |a-b| = " << err << " > " << tol << "\na =\n" << a << "\nb =\n" << b;
 }
 
 ::testing::AssertionResult IsLaplacian(const Eigen::Ref<const Eigen::MatrixXd>& L, double tol) {

@@ -1,5 +1,5 @@
 #pragma once
-// One checker per property, reused by every suite (STYLE.md item 16).
+// One checker per property, reused by every suite (docs/style.md item 16).
 // Each returns ::testing::AssertionResult with the numbers that failed.
 
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 
 namespace concord::testing {
 
-// Path of a file in the public suites (../shared/data); fails the test with
+// Path of a file in the public suites (tests/data); fails the test with
 // a clear message when the folder is absent instead of passing silently.
 std::string DataPath(const std::string& relative);
 // Path of a file in the source tree.

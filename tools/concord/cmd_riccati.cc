@@ -1,5 +1,5 @@
 // `concord riccati FILE.json [--json]`: solves one CARE or DARE given in the
-// format of ../shared/data/riccati/ (`kind`, `A`, `B`, `Q`, `R`, optional `S`,
+// format of tests/data/riccati/ (`kind`, `A`, `B`, `Q`, `R`, optional `S`,
 // `E`). Every other field is metadata and ignored, except `n` and `m`, which
 // must agree with the matrices. Complex matrices ({"re": …, "im": …}) are
 // rejected as bad input: "complex matrices are not supported".

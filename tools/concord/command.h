@@ -10,7 +10,7 @@
 
 namespace concord::tool {
 
-// Options every sub-command takes (ARCHITECTURE.md, command-line contract).
+// Options every sub-command takes (docs/architecture.md, command-line contract).
 struct CommonOptions {
   bool json = false;                 // one JSON object on stdout, nothing else
   std::vector<std::string> sets;     // --set path=value overrides of the problem file

@@ -1,5 +1,5 @@
 #pragma once
-// The one wrapper around Ipopt (STYLE.md item 3): minimises the barrier
+// The one wrapper around Ipopt (docs/style.md item 3): minimises the barrier
 // function f_μ of an SdpBarrier over y (an unconstrained NLP with exact
 // gradient and Hessian). When a trial point leaves the cone (Cholesky of
 // F(y) fails), eval_f / eval_grad_f return false and Ipopt backtracks.

@@ -1,5 +1,5 @@
 #pragma once
-// The one wrapper around Boost.Odeint (STYLE.md item 3). This header is
+// The one wrapper around Boost.Odeint (docs/style.md item 3). This header is
 // Boost-free; only odeint_backend.cc includes Odeint. States cross the
 // boundary as Eigen vectors; Odeint itself works on std::vector<double>
 // (explicit methods) and boost::numeric::ublas vectors (Rosenbrock4).

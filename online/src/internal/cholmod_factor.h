@@ -1,5 +1,5 @@
 #pragma once
-// The one CHOLMOD wrapper (STYLE.md item 3): a sparse symmetric factorisation
+// The one CHOLMOD wrapper (docs/style.md item 3): a sparse symmetric factorisation
 // whose symbolic analysis (fill-reducing ordering, elimination tree, factor
 // pattern) is computed once per sparsity pattern and reused by every
 // numerical factorisation with new values.

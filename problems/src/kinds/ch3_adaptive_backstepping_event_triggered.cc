@@ -28,7 +28,7 @@ const bool kRegistered = [] {
   c.Number("epsilon", "trigger threshold ε_i (= δ_i of (3.29) = σ_i of (3.38))").Positive().Required();
   c.Number("eta0", "η_i(t) = eta0 · exp(−eta_decay · t)").Positive().Required();
   c.Number("eta_decay", "decay rate of η_i(t), 1/s").NonNegative().Required();
-  c.Bool("include_dalpha_dz", "add (∂α_{i,1}/∂z_i) ż_i, which (3.15)–(3.37) leave out (see NOTES.md)").Default(true);
+  c.Bool("include_dalpha_dz", "add (∂α_{i,1}/∂z_i) ż_i, which (3.15)–(3.37) leave out (see docs/thesis_notes.md)").Default(true);
   c.Number("dwell_time_s", "minimum time between events (0: none, the thesis' rule)").NonNegative().Default(0.0);
   c.Number("periodic_period_s", "sampling period of the periodic comparison (periodic_updates)")
       .Positive()

@@ -29,7 +29,7 @@ const bool kRegistered = [] {
   c.String("qp", "per-agent QPs (6.24) or one centralized QP (6.19)–(6.21)")
       .Choices({"distributed", "centralized"})
       .Default("distributed");
-  c.Number("sensing_radius", "neighbour radius D_N, m").Positive().DefaultDoc("the corrected (6.23), see NOTES.md");
+  c.Number("sensing_radius", "neighbour radius D_N, m").Positive().DefaultDoc("the corrected (6.23), see docs/thesis_notes.md");
   c.Bool("allow_short_radius", "accept a sensing_radius below the corrected (6.23)").Default(false);
   c.String(
        "share_rule",

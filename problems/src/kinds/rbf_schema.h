@@ -11,7 +11,7 @@ inline Schema RbfSchema() {
   s.Number("lower", "first centre").Required();
   s.Number("upper", "last centre").Required();
   s.Number("width", "Gaussian width w_i").Positive().Required();
-  s.String("layout", "diagonal: c_k = s_k·(1, …, 1) (the usual reading, see NOTES.md); grid: a full grid")
+  s.String("layout", "diagonal: c_k = s_k·(1, …, 1) (the usual reading, see docs/thesis_notes.md); grid: a full grid")
       .Choices({"diagonal", "grid"})
       .Default("diagonal");
   return s;

@@ -5,7 +5,7 @@ Builds (2.19) for lambda in {1, 4} with common variables directly from the
 printed block matrix (numpy only, no Concord code), writes it in SDPA sparse
 format and solves it with CSDP (/usr/bin/csdp, Debian package coinor-csdp).
 Variables: Pt, Qt, Rt, Zt, Psit (symmetric 2x2, each >= 0), F (1x2), g = gamma^2.
-Objective: minimise g. Choices (../shared/thesis/NOTES.md): A as printed in
+Objective: minimise g. Choices (docs/thesis_notes.md): A as printed in
 (2.31), D = [0.05; 0.09], M = (B^T B)^-1 B^T, Dt = (I - B M) D.
 The LMI blocks are imposed non-strictly (-Phi >= 0): the infimum of gamma.
 

@@ -13,7 +13,7 @@
 // linear in t (the record holds nothing finer). (3.2) is rate-independent, so
 // on a sample interval with Δω = ω_{k+1} − ω_k ≠ 0 the state g = u − cω obeys
 // dg/dω = −a s g + (H − c), s = sgn(Δω), whose exact solution is the
-// closed form (3.3) restarted at every sample (NOTES.md: restart at each
+// closed form (3.3) restarted at every sample (docs/thesis_notes.md: restart at each
 // reversal of ω):
 //
 //   g_{k+1} = g_k E + (H − c) s (1 − E)/a,   E = e^{−a|Δω|},   u = cω + g;

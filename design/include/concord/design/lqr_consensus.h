@@ -2,7 +2,7 @@
 // LQR-based leader-follower consensus design of Chapter 6, (6.3)–(6.8).
 //
 // Agents ẋ_i = Ax_i + Bu_i with u_i = −cK[Σ_j a_ij(x_i − x_j) + b_i(x_i − x_r)]
-// ((6.3) with its brackets restored, NOTES.md). K = R⁻¹BᵀP with P the
+// ((6.3) with its brackets restored, docs/thesis_notes.md). K = R⁻¹BᵀP with P the
 // stabilising solution of AᵀP + PA + Q − PBR⁻¹BᵀP = 0 (6.4), (6.7). The
 // coupling gain c ≥ 1 / (2 min_i Re λ_i(L + B)) (Zhang, Lewis and Das 2011,
 // Corollary 6.1) makes every A − cλ_iBK Hurwitz, which by Lemma 6.1 (Fax and

@@ -1,6 +1,6 @@
 #pragma once
 // A semidefinite program in the SDPA "primal" standard form used by SDPLIB
-// (../shared/data/README.md):
+// (tests/data/README.md):
 //
 //   minimise  cᵀy   subject to   F(y) = Σ_{i=1..m} y_i F_i − F_0 ⪰ 0,
 //
@@ -66,7 +66,7 @@ struct SdpProblem {
   double InnerProduct(int i, const std::vector<Eigen::MatrixXd>& X) const;
 };
 
-// The six DIMACS error measures (../shared/data/README.md) of a primal point
+// The six DIMACS error measures (tests/data/README.md) of a primal point
 // y, slack Z and dual X (dense blocks, block sizes of the problem):
 //   err1 = ‖(F_i•X − c_i)_i‖₂ / (1 + ‖c‖₁)
 //   err2 = max(0, −λ_min(X)) / (1 + ‖c‖₁)

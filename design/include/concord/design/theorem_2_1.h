@@ -63,7 +63,7 @@ struct Theorem21Data {
   void Validate() const;
 };
 
-// M = (BᵀB)⁻¹Bᵀ (the usual choice, NOTES.md). Throws when B is not full column rank.
+// M = (BᵀB)⁻¹Bᵀ (the usual choice, docs/thesis_notes.md). Throws when B is not full column rank.
 Eigen::MatrixXd PseudoInverseM(const Eigen::Ref<const Eigen::MatrixXd>& B);
 
 struct Theorem21Options {
@@ -80,7 +80,7 @@ struct Theorem21Options {
   void Validate() const;  // throws std::invalid_argument
 };
 
-// Independent re-check of an LMI certificate (STYLE.md item 16).
+// Independent re-check of an LMI certificate (docs/style.md item 16).
 struct LmiCertificate {
   std::vector<std::string> names;       // e.g. "-Phi(lambda=1)", "Pt"
   std::vector<double> min_eigenvalues;  // λ_min of each block, oriented so that > 0 means satisfied

@@ -15,7 +15,7 @@
 //
 // Section 4.4 uses, after 5 s: reactor 1, ρ₁ = 0.4 sin t + 0.3 with
 // h₁ = 0.5 t; reactor 3, ρ₃ = 0.3 sin t + 0.3. ρ₁ becomes negative and h₁ is
-// unbounded, against the table (NOTES.md): CheckTable41() reports it;
+// unbounded, against the table (docs/thesis_notes.md): CheckTable41() reports it;
 // simulate as given.
 
 #include <string>

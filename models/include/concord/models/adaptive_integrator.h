@@ -10,7 +10,7 @@
 //    non-stiff problems.
 //  * kRosenbrock4 — the linearly implicit, L-stable Rosenbrock method of
 //    order 4 (Shampine's parameters, Odeint `rosenbrock4`) with its 3rd-order
-//    dense output, for stiff problems (Chapter 5 case 2, NOTES.md). Needs
+//    dense output, for stiff problems (Chapter 5 case 2, docs/thesis_notes.md). Needs
 //    ∂f/∂x and ∂f/∂t: the caller's OdeJacobian, or forward differences.
 //
 // Error control: a step is accepted when the scaled local error estimate

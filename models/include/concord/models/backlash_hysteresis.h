@@ -16,7 +16,7 @@
 //   g(ω) = g₀ + (H − c) Δ                                     (a = 0).
 //
 // The closed form must be restarted from the current (ω, u) at every
-// reversal of ω, where sgn(ω̇) changes (NOTES.md). (3.2) is rate-
+// reversal of ω, where sgn(ω̇) changes (docs/thesis_notes.md). (3.2) is rate-
 // independent: u depends on the path of ω, not on its speed, so a monotone
 // step ω_old → ω_new (an input held piecewise constant between events,
 // Chapter 3) makes u jump by exactly the closed form along that step.
@@ -32,7 +32,7 @@ struct BacklashHysteresisParameters {
 
   // kInvalidInput when a value is not finite, a < 0 or c ≤ 0. The thesis'
   // assumption c > H is not required (the Chapter 3 example breaks it,
-  // NOTES.md); see SatisfiesThesisAssumption().
+  // docs/thesis_notes.md); see SatisfiesThesisAssumption().
   [[nodiscard]] Status Validate() const;
   // c > H, assumed after (3.2).
   bool SatisfiesThesisAssumption() const { return c > H; }

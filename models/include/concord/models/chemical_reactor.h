@@ -13,7 +13,7 @@
 //
 // With the Section 2.4 parameters and T = 0.1 s the discretisation gives
 // A = [−0.91 0.7; 0 −0.725]; the thesis prints 0.65 in the (1,2) entry
-// (and −0.73 for −0.725): NOTES.md. Both are available: the computed model
+// (and −0.73 for −0.725): docs/thesis_notes.md. Both are available: the computed model
 // from DiscretiseFirstOrder() and the printed one, PrintedReactorModel231().
 
 #include <Eigen/Core>

@@ -32,7 +32,7 @@ struct LinearDelayModel {
 };
 
 // How a real delay d (e.g. |sin k| in Section 2.4) becomes the integer
-// delay of (2.1). The thesis does not say (NOTES.md): an explicit option.
+// delay of (2.1). The thesis does not say (docs/thesis_notes.md): an explicit option.
 enum class DelayRounding {
   kFloor,    // ⌊d⌋
   kNearest,  // nearest integer, halves away from zero

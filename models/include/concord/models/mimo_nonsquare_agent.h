@@ -13,7 +13,7 @@
 // (e^s − 1)/(e^s + 1) is evaluated as tanh(s/2), which is the same function
 // and does not overflow. The factorisation g = g_{p1} g_{p2} of Assumption
 // 5.7 belongs to the controller (Chapter 5), not to this model.
-// Case 2 is stiff in closed loop (NOTES.md): integrate it with
+// Case 2 is stiff in closed loop (docs/thesis_notes.md): integrate it with
 // AdaptiveMethod::kRosenbrock4.
 
 #include <Eigen/Core>

@@ -11,7 +11,7 @@
 // control), the Dormand–Prince 5(4) pair with error control and dense
 // output (continuous-time event triggers need the state between steps), and
 // the stiff, error-controlled Rosenbrock4 with dense output (Chapter 5
-// case 2 is stiff, NOTES.md). SUNDIALS CVODE was the alternative; it would
+// case 2 is stiff, docs/thesis_notes.md). SUNDIALS CVODE was the alternative; it would
 // have added a package and a C API for no extra capability here.
 
 #include <Eigen/Core>
@@ -34,7 +34,7 @@ using OdeRhs =
 using OdeJacobian = std::function<void(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                                        Eigen::Ref<Eigen::MatrixXd> dfdx, Eigen::Ref<Eigen::VectorXd> dfdt)>;
 
-// Why an integration stopped (kept beside the library status, STYLE.md
+// Why an integration stopped (kept beside the library status, docs/style.md
 // item 8).
 enum class IntegrationStop {
   kReachedEnd,         // reached the end time                        (status kSolved)
@@ -47,7 +47,7 @@ enum class IntegrationStop {
 
 std::string_view IntegrationStopName(IntegrationStop stop);
 
-// Outcome of Integrate(). Starts in a failure state (STYLE.md item 7).
+// Outcome of Integrate(). Starts in a failure state (docs/style.md item 7).
 struct IntegrationResult {
   Status status = Status::kNumericalFailure;  // kSolved when t_end was reached or the observer stopped
   IntegrationStop stop = IntegrationStop::kNonFiniteState;

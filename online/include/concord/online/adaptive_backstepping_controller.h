@@ -27,7 +27,7 @@
 //  design function    η_i(t) = η_i(0) e^{−λ t}
 //  event trigger      w_i = v_i(t_k) held until f_i ≥ 0                  (3.29), event_trigger.h
 //
-// Choices where the thesis is silent or inconsistent (NOTES.md, Chapter 3):
+// Choices where the thesis is silent or inconsistent (docs/thesis_notes.md, Chapter 3):
 //  * The thesis' derivatives leave out (∂α_{i,1}/∂z_i) ż_i although α_{i,1}
 //    depends on z_i; it is included (`include_auxiliary_derivative`, default
 //    true). ż_i is known exactly, so the term is compensated, not estimated.
@@ -73,7 +73,7 @@ struct AdaptiveBacksteppingOptions {
   double eta_initial = 0.2;                              // η_i(0) > 0 (units of α_{i,n}·e_{i,n})
   double eta_decay_per_s = 0.01;                         // λ ≥ 0 in η_i(t) = η_i(0) e^{−λ t}
   EventTriggerOptions trigger;                           // δ_i (= σ_i of (3.38)), μ_i, α of (3.29)
-  bool include_auxiliary_derivative = true;              // add (∂α/∂z_i) ż_i (NOTES.md); false = as printed
+  bool include_auxiliary_derivative = true;              // add (∂α/∂z_i) ż_i (docs/thesis_notes.md); false = as printed
   std::vector<double> theta_hat0;                        // θ̂_i(0), p_i numbers; empty = zeros
   double psi_hat0 = 0.0;                                 // ψ̂_i(0)
   double d_hat0 = 0.0;                                   // D̂_i(0)

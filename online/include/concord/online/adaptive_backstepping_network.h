@@ -14,7 +14,7 @@
 // the dense output (LocateFirstRoot, bracket ≤ event_time_tolerance_s); the
 // step is cut there, every agent with f_i ≥ 0 updates w_i = v_i(t_k) and its
 // actuator jumps by the exact monotone-step closed form (3.3) from
-// (w_old, u_old) to w_new (NOTES.md), and the integration restarts at t_k.
+// (w_old, u_old) to w_new (docs/thesis_notes.md), and the integration restarts at t_k.
 // So event instants are located between steps to the stated tolerance, not
 // rounded to a step or a sampling grid.
 //

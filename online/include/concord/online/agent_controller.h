@@ -1,5 +1,5 @@
 #pragma once
-// The per-agent interface every online controller implements (STYLE.md
+// The per-agent interface every online controller implements (docs/style.md
 // items 9–10): Setup() checks and allocates once; Step() is non-virtual,
 // checks sizes and finiteness, never throws, never allocates, and returns a
 // [[nodiscard]] status with a safe input when something is wrong.

@@ -7,13 +7,13 @@
 //   f_i = |ε_i(t)| − δ_i |w_i(t)| − μ_i e^{−α t},   ε_i(t) = v_i(t) − w_i(t),
 //
 // with 0 ≤ δ_i < 1, μ_i > 0, α ≥ 0. The thesis names δ_i three ways: δ_i in
-// (3.29), σ_i in (3.38) and ε_i = 0.5 in Section 3.5 (NOTES.md); here it is
+// (3.29), σ_i in (3.38) and ε_i = 0.5 in Section 3.5 (docs/thesis_notes.md); here it is
 // `relative_threshold`. The rule is scalar and general: any controller whose
 // held input is compared with its continuously computed candidate can use it.
 //
 // An optional dwell time (`min_dwell_s`, default 0 = off, as in the thesis)
 // suppresses events closer than that to the previous one; it is never on
-// silently (the Zeno discussion of Section 3.4, NOTES.md).
+// silently (the Zeno discussion of Section 3.4, docs/thesis_notes.md).
 //
 // Allocation-free and non-throwing after construction.
 

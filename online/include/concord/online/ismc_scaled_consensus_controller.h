@@ -25,7 +25,7 @@
 //
 // Message: x̂_i (state_size() numbers). The delay d(k) is a real number set
 // per step with SetDelay() and turned into an integer by the explicit
-// `delay_rounding` rule (NOTES.md: d(k) = |sin k| is not an integer),
+// `delay_rounding` rule (docs/thesis_notes.md: d(k) = |sin k| is not an integer),
 // clamped to [0, max_delay_steps]; x_i(k − d(k)) comes from a ring buffer
 // of the agent's own last max_delay_steps + 1 states. Before k = 0 the
 // history is φ ≡ x_i(0) (the thesis_ch2.yaml choice).

@@ -1,6 +1,6 @@
 #pragma once
 // The nominal LQR leader–follower consensus law of Chapter 6, (6.3) with the
-// brackets the printed formula lacks (NOTES.md) and a formation offset per
+// brackets the printed formula lacks (docs/thesis_notes.md) and a formation offset per
 // agent:
 //
 //   û_i = −c K [ Σ_j a_ij ((x_i − δ̄_i) − (x_j − δ̄_j)) + b_i ((x_i − δ̄_i) − x_r) ]

@@ -17,7 +17,7 @@
 // The exponential kind grows like e^{ζ²}: at the thesis' start ζ(0) = 3.1π
 // its envelope is e^{94.8} ≈ 1.4e41, and ζ only grows ((5.13): ζ̇ ≥ 0), so
 // Setup() rejects a start whose envelope e^{ζ(0)²} exceeds
-// `max_initial_envelope` (NOTES.md, Chapter 5). Value()/Derivative() never
+// `max_initial_envelope` (docs/thesis_notes.md, Chapter 5). Value()/Derivative() never
 // throw or allocate; they return ±Inf/NaN when e^{ζ²} overflows (|ζ| > 26.6)
 // and callers check finiteness.
 #include <string>

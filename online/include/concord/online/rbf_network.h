@@ -12,7 +12,7 @@
 //  * kDiagonal — q centres c_k = s_k·(1, …, 1) with s_k evenly spaced in
 //    [lo, hi] (s_0 = lo, s_{q−1} = hi). This is the usual reading of "41
 //    nodes evenly distributed in [−2, 2]" for a 3-dimensional input
-//    (../shared/thesis/NOTES.md, Chapter 4); q = nodes.
+//    (docs/thesis_notes.md, Chapter 4); q = nodes.
 //  * kGrid — the full tensor grid, nodes points per axis: q = nodesˡ.
 //  * kList — centres given explicitly.
 //

@@ -7,7 +7,7 @@
 //   σ_i(k) = (MA − M) x_i(k) + M A_d x_i(k − d(k)) + M B K c_i(k),
 //   c_i(k) = Σ_j a_ij (α_ij x̂_j(k) − x̂_i(k))   (the consensus term of (2.28)),
 //
-// M ∈ ℝ^{m×n} with M B = I, K ∈ ℝ^{m×n}. NOTES.md: (2.29) mixes time
+// M ∈ ℝ^{m×n} with M B = I, K ∈ ℝ^{m×n}. docs/thesis_notes.md: (2.29) mixes time
 // indices, so the update rule is an explicit option:
 //
 // * kEveryStep (default) — (2.4) evaluated every step, with the consensus term

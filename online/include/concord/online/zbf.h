@@ -60,7 +60,7 @@ double BarrierValue(const Eigen::Vector2d& p_i, const Eigen::Vector2d& v_i, cons
                     const Eigen::Vector2d& v_j, double alpha_sum, double distance_offset) noexcept;
 
 // The neighbour radius of Corollary 6.2 (6.23) with the square the printed
-// formula lacks (see ../shared/thesis/NOTES.md):
+// formula lacks (see docs/thesis_notes.md):
 //   D_N = D_s + (∛(2(α_i+α_min)/γ) + β_i + β_max)² / (2(α_i+α_min))
 // (m). About 4.98 m for α = 1, β = 0.5, γ = 0.1, D_s = 0.1.
 double NeighbourRadius(double d_s, double alpha_i, double alpha_min, double beta_i, double beta_max,

@@ -10,7 +10,7 @@
 //
 // with h_ij, b_ij from zbf.h (6.15), (6.21), û_i the nominal input (e.g. the
 // LQR consensus law (6.3), lqr_consensus_controller.h), and N_i the agents
-// within the neighbour radius (6.23) (corrected, NOTES.md) or a larger
+// within the neighbour radius (6.23) (corrected, docs/thesis_notes.md) or a larger
 // sensing radius, found with a hashed uniform grid (not all pairs). A pair
 // is a neighbour pair when ‖Δp_ij‖ ≤ max(R_i, R_j), so both agents enforce
 // their share and the shares sum to the full constraint (6.19).
