@@ -1,0 +1,122 @@
+// Golden numbers: every shipped scenario's summary metrics, recorded before
+// the scenario runners were refactored onto one skeleton
+// (tests/problems/data/golden_summaries.json, written by
+// record_golden_summaries.py beside it), must come out again through
+// `concord simulate --json`: bitwise, unless the table below states why a
+// number moved and by how much it may differ.
+//
+// Keys the refactoring renamed are mapped (kRenamed); a recorded key that
+// disappeared fails the test unless it is listed in kRemoved with the reason.
+// New keys are allowed (the shared header adds some).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "support/checkers.h"
+
+namespace {
+
+using concord::testing::RunConcord;
+using concord::testing::SourcePath;
+using nlohmann::json;
+
+// Recorded key path (JSON pointer) → its name after the refactoring.
+const std::map<std::string, std::string> kRenamed = {};
+
+// Recorded key paths that no longer exist, with the reason.
+const std::map<std::string, std::string> kRemoved = {};
+
+// Numbers allowed to move: path prefix (case name + JSON pointer) → the
+// largest relative difference, and why.
+struct Tolerance {
+  double relative;
+  const char* why;
+};
+const std::map<std::string, Tolerance> kMoved = {};
+
+json Golden() {
+  std::ifstream in(SourcePath("tests/problems/data/golden_summaries.json"));
+  return json::parse(in);
+}
+
+const Tolerance* MovedTolerance(const std::string& path) {
+  for (const auto& [prefix, tol] : kMoved)
+    if (path.rfind(prefix, 0) == 0) return &tol;
+  return nullptr;
+}
+
+std::string Escape(const std::string& key) {
+  std::string out;
+  for (char c : key) out += c == '~' ? "~0" : c == '/' ? "~1" : std::string(1, c);
+  return out;
+}
+
+void Compare(const std::string& name, const std::string& path, const json& want, const json& got) {
+  const std::string where = name + path;
+  if (want.is_object()) {
+    ASSERT_TRUE(got.is_object()) << where << ": expected an object, got " << got.dump();
+    for (const auto& [key, value] : want.items()) {
+      const std::string sub = path + "/" + Escape(key);
+      if (kRemoved.count(sub)) continue;
+      const auto renamed = kRenamed.find(sub);
+      const std::string now = renamed == kRenamed.end() ? key : renamed->second;
+      if (!got.contains(now)) {
+        ADD_FAILURE() << name << sub << ": recorded key missing from the summary";
+        continue;
+      }
+      Compare(name, sub, value, got[now]);
+    }
+    return;
+  }
+  if (want.is_array()) {
+    ASSERT_TRUE(got.is_array()) << where << ": expected an array, got " << got.dump();
+    ASSERT_EQ(want.size(), got.size()) << where << ": array length";
+    for (size_t i = 0; i < want.size(); ++i) Compare(name, path + "/" + std::to_string(i), want[i], got[i]);
+    return;
+  }
+  if (want.is_number() && got.is_number()) {
+    const double a = want.get<double>(), b = got.get<double>();
+    if (a == b || (std::isnan(a) && std::isnan(b))) return;
+    if (const Tolerance* tol = MovedTolerance(where)) {
+      EXPECT_LE(std::abs(a - b), tol->relative * std::max(1.0, std::abs(a)))
+          << where << ": recorded " << want.dump() << ", now " << got.dump() << " (allowed: " << tol->why << ")";
+      return;
+    }
+    ADD_FAILURE() << where << ": recorded " << want.dump() << ", now " << got.dump() << " (bitwise expected)";
+    return;
+  }
+  EXPECT_EQ(want, got) << where;
+}
+
+class GoldenSummary : public ::testing::TestWithParam<int> {};
+
+TEST_P(GoldenSummary, SameNumbersAsRecorded) {
+  const json golden = Golden();
+  const json& c = golden.at("cases").at(GetParam());
+  const std::string name = c.at("name").get<std::string>();
+  const std::filesystem::path out = std::filesystem::path(CONCORD_BINARY_DIR) / "golden_summaries" / name;
+  std::filesystem::remove_all(out);
+  std::string args = "simulate " + SourcePath("problems/data/" + c.at("file").get<std::string>()) + " --out " +
+                     out.string() + " --json";
+  for (const auto& s : c.at("sets")) args += " --set " + s.get<std::string>();
+  const auto run = RunConcord(args);
+  ASSERT_EQ(run.exit_code, c.at("exit_code").get<int>()) << name << ": " << run.err;
+  const json got = json::parse(run.out);
+  Compare(name, "", c.at("summary"), got);
+}
+
+std::string CaseName(const ::testing::TestParamInfo<int>& info) {
+  return Golden().at("cases").at(info.param).at("name").get<std::string>();
+}
+
+INSTANTIATE_TEST_SUITE_P(ShippedScenarios, GoldenSummary,
+                         ::testing::Range(0, static_cast<int>(Golden().at("cases").size())), CaseName);
+
+}  // namespace
