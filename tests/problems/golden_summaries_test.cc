@@ -30,8 +30,10 @@ using nlohmann::json;
 // Recorded key path (JSON pointer) → its name after the refactoring.
 const std::map<std::string, std::string> kRenamed = {};
 
-// Recorded key paths that no longer exist, with the reason.
-const std::map<std::string, std::string> kRemoved = {};
+// Recorded key paths that are no longer compared, with the reason.
+const std::map<std::string, std::string> kRemoved = {
+    {"/certified_rule", "a sentence, not a number: it now says that the gains reader re-checks the certificate"},
+};
 
 // Numbers allowed to move: path prefix (case name + JSON pointer) → the
 // largest relative difference, and why.
@@ -39,7 +41,13 @@ struct Tolerance {
   double relative;
   const char* why;
 };
-const std::map<std::string, Tolerance> kMoved = {};
+const std::map<std::string, Tolerance> kMoved = {
+    // Not a change of ours: CHOLMOD's supernodal factorisation calls the
+    // system BLAS, which Debian selects by alternatives (ATLAS, OpenBLAS or
+    // the reference BLAS: whichever is installed with the highest priority).
+    // Recorded under OpenBLAS; under ATLAS these numbers differ by ~5e-14.
+    {"ch6_swap_n100_centralized/", {1e-9, "the centralized QP's factorisation depends on the system BLAS"}},
+};
 
 json Golden() {
   std::ifstream in(SourcePath("tests/problems/data/golden_summaries.json"));
