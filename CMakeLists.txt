@@ -70,9 +70,14 @@ function(concord_module name)
 endfunction()
 
 concord_module(models PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS Boost::headers)
-concord_module(design PUBLIC_DEPS concord::models Eigen3::Eigen
+# The gains contract (typed gains, certificates re-checked with Eigen, the
+# one gains-file reader): shared by design (which writes) and online (which
+# reads), with no optimisation library and no YAML.
+concord_module(gains PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS nlohmann_json::nlohmann_json)
+concord_module(design PUBLIC_DEPS concord::models concord::gains Eigen3::Eigen
                PRIVATE_DEPS PkgConfig::IPOPT NLopt::nlopt Ceres::ceres)
-concord_module(online PUBLIC_DEPS concord::models Eigen3::Eigen
+target_compile_definitions(concord_design PRIVATE CONCORD_VERSION="${PROJECT_VERSION}")
+concord_module(online PUBLIC_DEPS concord::models concord::gains Eigen3::Eigen
                PRIVATE_DEPS SuiteSparse::CHOLMOD SuiteSparse::LDL SuiteSparse::AMD)
 # Calls between the online library's own functions (the per-step hot path)
 # need not go through the PLT: nothing interposes them.
@@ -167,13 +172,13 @@ endif()
 
 # ---- install and package -------------------------------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS concord_models concord_design concord_online concord_problems
+install(TARGETS concord_models concord_gains concord_design concord_online concord_problems
         EXPORT concordTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS concord RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(m models design online problems)
+foreach(m models gains design online problems)
   install(DIRECTORY ${m}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/problems/data)

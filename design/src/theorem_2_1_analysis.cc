@@ -11,12 +11,6 @@ namespace {
 
 using Opt = std::optional<AffineMatrix>;
 
-double MinEig(const Eigen::MatrixXd& S) {
-  if (S.size() == 0 || !S.allFinite()) return std::numeric_limits<double>::quiet_NaN();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (S + S.transpose()), Eigen::EigenvaluesOnly);
-  return es.eigenvalues()(0);
-}
-
 void CheckGain(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K) {
   data.Validate();
   if (K.rows() != data.m() || K.cols() != data.n() || !K.allFinite())
@@ -60,76 +54,6 @@ std::vector<std::vector<Opt>> AnalysisRows(const Theorem21Data& data, const Eige
 }
 
 }  // namespace
-
-Eigen::MatrixXd AssembleAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
-                                    const AnalysisVariables& v, double lambda) {
-  const int n = data.n(), p = data.p();
-  const bool drop_e = v.Psi.size() == 0;
-  const Eigen::MatrixXd Psi = drop_e ? Eigen::MatrixXd::Zero(n, n) : v.Psi;
-  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
-  const Eigen::MatrixXd Ac = data.A - lambda * data.B * K;
-  const Eigen::MatrixXd Be = -lambda * data.B * K;
-  const Eigen::MatrixXd Dt = data.Dtilde();
-  std::vector<int> sizes = {n, n, n, n, p, n, n, n};
-  std::vector<int> off(9, 0);
-  for (int b = 0; b < 8; ++b) off[b + 1] = off[b] + sizes[b];
-  Eigen::MatrixXd T = Eigen::MatrixXd::Zero(off[8], off[8]);
-  auto put = [&](int i, int j, const Eigen::MatrixXd& blk) {
-    T.block(off[i], off[j], sizes[i], sizes[j]) = blk;
-    if (i != j) T.block(off[j], off[i], sizes[j], sizes[i]) = blk.transpose();
-  };
-  put(0, 0, -v.P + v.Q + v.R - v.Z + data.epsilon * Psi);
-  put(0, 1, v.Z);
-  put(0, 5, I);
-  put(0, 6, Ac.transpose() * v.P);
-  put(0, 7, (Ac - I).transpose() * v.Z);
-  put(1, 1, -v.Q - 2.0 * v.Z);
-  put(1, 2, v.Z);
-  put(1, 6, data.Ad.transpose() * v.P);
-  put(1, 7, data.Ad.transpose() * v.Z);
-  put(2, 2, -v.Z - v.R);
-  put(3, 3, -Psi);
-  put(3, 6, Be.transpose() * v.P);
-  put(3, 7, Be.transpose() * v.Z);
-  put(4, 4, -v.gamma2 * Eigen::MatrixXd::Identity(p, p));
-  put(4, 6, Dt.transpose() * v.P);
-  put(4, 7, Dt.transpose() * v.Z);
-  put(5, 5, -I);
-  put(6, 6, -v.P);
-  put(7, 7, -v.Z / (data.tau_max * data.tau_max));
-  if (!drop_e) return T;
-  std::vector<int> keep;
-  for (int r = 0; r < off[8]; ++r)
-    if (r < off[3] || r >= off[4]) keep.push_back(r);
-  Eigen::MatrixXd S(keep.size(), keep.size());
-  for (size_t i = 0; i < keep.size(); ++i)
-    for (size_t j = 0; j < keep.size(); ++j) S(i, j) = T(keep[i], keep[j]);
-  return S;
-}
-
-LmiCertificate CheckAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
-                                const AnalysisVariables& v) {
-  LmiCertificate c;
-  for (double lambda : data.lambdas) {
-    std::ostringstream name;
-    name << "-Phi_a(lambda=" << lambda << ")";
-    c.names.push_back(name.str());
-    c.min_eigenvalues.push_back(MinEig(-AssembleAnalysisLmi(data, K, v, lambda)));
-  }
-  const char* names[5] = {"P", "Q", "R", "Z", "Psi"};
-  const Eigen::MatrixXd* mats[5] = {&v.P, &v.Q, &v.R, &v.Z, &v.Psi};
-  for (int k = 0; k < (v.Psi.size() == 0 ? 4 : 5); ++k) {
-    c.names.push_back(names[k]);
-    c.min_eigenvalues.push_back(MinEig(*mats[k]));
-  }
-  c.passed = std::isfinite(v.gamma2);
-  c.worst = std::numeric_limits<double>::infinity();
-  for (double e : c.min_eigenvalues) {
-    if (!(e > 0.0)) c.passed = false;
-    c.worst = std::isnan(e) ? e : std::min(c.worst, e);
-  }
-  return c;
-}
 
 LmiProblem BuildAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
                             const Theorem21Options& options) {

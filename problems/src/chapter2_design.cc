@@ -25,13 +25,14 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <set>
 #include <stdexcept>
 
+#include "concord/design/gains_writer.h"
 #include "concord/design/theorem_2_1.h"
 #include "concord/design/theorem_2_1_analysis.h"
 #include "concord/design/theorem_2_1_search.h"
+#include "concord/gains/gains_file.h"
 #include "concord/models/status.h"
 #include "concord/problems/input_error.h"
 #include "concord/problems/scenario_registry.h"
@@ -228,38 +229,70 @@ DesignOutcome DesignIsmc(const DesignRequest& request) {
   rep["tau_max_max"]["lmi_2_19"] = SearchJson(tau_lmi, "tau_max");
   rep["tau_max_max"]["analysis"] = SearchJson(tau_an, "tau_max");
 
-  // The selected design.
-  nlohmann::json selected = nullptr;
-  nlohmann::json certificate;
-  auto select = [&](const std::string& condition, double eps, double tau, double gamma, const Eigen::MatrixXd& K,
-                    const Eigen::MatrixXd& Psi) {
-    selected = {{"condition", condition}, {"epsilon", eps},       {"tau_max", tau},
-                {"gamma", gamma},         {"K", MatrixToJson(K)}, {"Psi", MatrixToJson(Psi)}};
+  // The selected design, as the typed gains of the contract (gains.h): the
+  // certified point of the condition it came from, with its variables.
+  gains::IsmcGains g;
+  bool have_gains = false;
+  const auto from_lmi = [&](const design::Lmi219Result& r, const design::Theorem21Data& d) {
+    g.condition = gains::Theorem21Condition::kLmi219;
+    g.lmi = r.variables;
+    g.K = r.K;
+    g.Psi = r.Psi;
+    g.gamma = r.gamma;
+    g.epsilon = d.epsilon;
+    g.solver_status = std::string(StatusWordSdp(r.sdp.status));
+    have_gains = r.certified();
   };
+  const auto from_analysis = [&](const design::AnalysisResult& r, const design::Theorem21Data& d) {
+    g.condition = gains::Theorem21Condition::kAnalysis;
+    g.analysis = r.variables;
+    g.K = r.K;
+    g.Psi = r.Psi;
+    g.gamma = r.gamma;
+    g.epsilon = d.epsilon;
+    g.solver_status = std::string(StatusWordSdp(r.sdp.status));
+    have_gains = r.certified();
+  };
+  std::string reason = "certified at the file's epsilon and tau_max";
   if (lmi.certified() && (!search.certified() || lmi.gamma <= search.gamma)) {
-    select("lmi_2_19", data.epsilon, data.tau_max, lmi.gamma, lmi.K, lmi.Psi);
-    certificate = rep["lmi_2_19"]["certificate"];
+    from_lmi(lmi, data);
   } else if (search.certified()) {
-    select("analysis", data.epsilon, data.tau_max, search.gamma, search.K, search.best.Psi);
-    certificate = rep["analysis_search"]["certificate"];
+    from_analysis(search.best, data);
   } else if (eps_best.status == Status::kSolved) {
-    select(eps_best.condition, eps_best.value, data.tau_max, eps_best.gamma, eps_best.K, eps_best.Psi);
-    // Re-check the selected design independently at its own ε.
+    // The certified design at epsilon_max, solved once more at that ε for its variables.
     design::Theorem21Data de = data;
     de.epsilon = eps_best.value;
     if (eps_best.condition == "lmi_2_19") {
-      certificate = CertificateJson(design::SolveLmi219(de, lmi_options).certificate);
+      from_lmi(design::SolveLmi219(de, lmi_options), de);
     } else {
-      certificate = CertificateJson(design::SolveAnalysisLmi(de, eps_best.K, lmi_options).certificate);
+      from_analysis(design::SolveAnalysisLmi(de, eps_best.K, lmi_options), de);
     }
+    reason = "no certificate at the file's epsilon: the certified design at epsilon_max";
+  }
+  nlohmann::json selected = nullptr;
+  if (have_gains) {
+    g.provenance = design::MakeProvenance(p.name, p.source);
+    g.num_agents = p.num_agents();
+    g.M = data.M;
+    g.tau_max = data.tau_max;
+    g.A = data.A;
+    g.Ad = data.Ad;
+    g.B = data.B;
+    g.D = data.D;
+    g.lambdas = data.lambdas;
+    const gains::CertificateCheck check = gains::CheckCertificate(g);
+    selected = {
+        {"condition", gains::ConditionName(g.condition)},
+        {"epsilon", g.epsilon},
+        {"tau_max", g.tau_max},
+        {"gamma", g.gamma},
+        {"K", MatrixToJson(g.K)},
+        {"Psi", MatrixToJson(g.Psi)},
+        {"reason", reason},
+        {"certificate", {{"passed", check.passed}, {"worst_margin", Num(check.worst)}, {"message", check.message}}}};
+    have_gains = check.passed;
   }
   rep["selected"] = selected;
-  if (!selected.is_null()) {
-    selected["reason"] = selected["epsilon"].get<double>() == data.epsilon
-                             ? "certified at the file's epsilon and tau_max"
-                             : "no certificate at the file's epsilon: the certified design at epsilon_max";
-    rep["selected"] = selected;
-  }
   if (thesis_K.size() != 0) {
     nlohmann::json radii = nlohmann::json::array();
     for (double l : nonzero) {
@@ -288,32 +321,10 @@ DesignOutcome DesignIsmc(const DesignRequest& request) {
   out.text += line;
   out.text += selected.is_null() ? "  selected: none (no certificate)\n" : "  selected: " + selected.dump() + "\n";
 
-  if (!selected.is_null()) {
-    nlohmann::json g;
-    g["schema"] = "concord.gains";
-    g["schema_version"] = 1;
-    g["controller_kind"] = "ismc_event_triggered";
-    g["problem"] = {{"name", p.name},
-                    {"source", p.source},
-                    {"num_agents", p.num_agents()},
-                    {"state_dim", data.n()},
-                    {"input_dim", data.m()}};
-    g["gains"] = {{"K", selected["K"]},
-                  {"Psi", selected["Psi"]},
-                  {"M", MatrixToJson(data.M)},
-                  {"epsilon", selected["epsilon"]},
-                  {"tau_max", selected["tau_max"]},
-                  {"gamma", selected["gamma"]}};
-    g["certificate"] = {{"condition", selected["condition"]},
-                        {"status", "feasible"},
-                        {"lambdas", data.lambdas},
-                        {"margins", certificate}};
-    out.gains = g;
+  if (have_gains) {
+    out.gains = nlohmann::json::parse(gains::FormatGains(g));
     if (!request.gains_path.empty()) {
-      std::ofstream f(request.gains_path);
-      if (!f) throw std::runtime_error("cannot write the gains file " + request.gains_path);
-      f << g.dump(2) << '\n';
-      if (!f) throw std::runtime_error("cannot write the gains file " + request.gains_path);
+      design::WriteGainsFile(request.gains_path, g);
       out.text += "gains written to " + request.gains_path + "\n";
     }
   }

@@ -44,6 +44,7 @@
 #include "concord/problems/input_error.h"
 #include "concord/problems/progress_reporter.h"
 #include "concord/problems/results_writer.h"
+#include "concord/problems/scenario_gains.h"
 #include "concord/problems/scenario_registry.h"
 
 namespace concord::problems {
@@ -54,7 +55,7 @@ constexpr const char* kKind = "ismc_event_triggered";
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 struct Ch2Gain {
-  Eigen::MatrixXd K, Psi;
+  Eigen::MatrixXd K, Psi, M;  // M empty: (BᵀB)⁻¹Bᵀ of the model (the printed-gain run)
   double design_epsilon = std::numeric_limits<double>::quiet_NaN();
   double design_tau_max = std::numeric_limits<double>::quiet_NaN();
   double gamma = std::numeric_limits<double>::quiet_NaN();
@@ -63,24 +64,16 @@ struct Ch2Gain {
   bool designed = false;
 };
 
-// The `selected` design from a gains file's content.
-Ch2Gain FromGainsJson(const nlohmann::json& g, const Problem& p, const std::string& source) {
-  if (!g.is_object() || g.value("schema", "") != "concord.gains" || g.value("controller_kind", "") != kKind)
-    throw InputError("--gains", std::string("not a concord.gains file for controller kind ") + kKind, source);
+// The certified design of the gains contract (re-checked by the reader).
+Ch2Gain FromGains(const gains::IsmcGains& g, const std::string& source) {
   Ch2Gain c;
-  try {
-    c.K = JsonToMatrix(g.at("gains").at("K"));
-    c.Psi = JsonToMatrix(g.at("gains").at("Psi"));
-    c.design_epsilon = g.at("gains").at("epsilon").get<double>();
-    c.design_tau_max = g.at("gains").at("tau_max").get<double>();
-    c.gamma = g.at("gains").value("gamma", std::nan(""));
-    c.condition = g.at("certificate").at("condition").get<std::string>();
-  } catch (const std::exception& e) {
-    throw InputError("--gains", std::string("malformed gains file: ") + e.what(), source);
-  }
-  if (c.K.rows() != p.input_dim || c.K.cols() != p.state_dim || c.Psi.rows() != p.state_dim ||
-      c.Psi.cols() != p.state_dim)
-    throw InputError("--gains", "K or Psi does not fit the problem's dimensions", source);
+  c.K = g.K;
+  c.Psi = g.Psi;
+  c.M = g.M;
+  c.design_epsilon = g.epsilon;
+  c.design_tau_max = g.tau_max;
+  c.gamma = g.gamma;
+  c.condition = gains::ConditionName(g.condition);
   c.source = source;
   c.designed = true;
   return c;
@@ -132,7 +125,8 @@ Ch2Run Run(const Problem& p, const Ch2Gain& gain, double epsilon, bool periodic)
   const models::DelayRounding rounding = Rounding(p.model.value("delay_rounding", std::string("round")));
   const std::vector<std::string> dist = p.model.at("disturbance").get<std::vector<std::string>>();
   const Eigen::MatrixXd BtB = model.B.transpose() * model.B;
-  const Eigen::MatrixXd M = BtB.ldlt().solve(model.B.transpose());  // (BᵀB)⁻¹Bᵀ, design.M = pseudo_inverse
+  // The design's M (gains file); (BᵀB)⁻¹Bᵀ (design.M = pseudo_inverse) for the printed gain.
+  const Eigen::MatrixXd M = gain.M.size() ? gain.M : Eigen::MatrixXd(BtB.ldlt().solve(model.B.transpose()));
 
   std::vector<models::LinearDelayAgent> agents;
   std::vector<online::IsmcScaledConsensusController> ctrl(N);
@@ -349,14 +343,7 @@ Ch2Outcome RunScenario(const Problem& p, const std::string& gains_path, const st
     gain.design_epsilon = p.design.at("epsilon").get<double>();
     gain.design_tau_max = p.design.at("tau_max").get<double>();
   } else if (!gains_path.empty()) {
-    std::ifstream f(gains_path);
-    nlohmann::json g;
-    try {
-      f >> g;
-    } catch (const std::exception& e) {
-      throw InputError("--gains", std::string("not JSON: ") + e.what(), gains_path);
-    }
-    gain = FromGainsJson(g, p, gains_path);
+    gain = FromGains(LoadIsmcGains(p, gains_path), gains_path);
   } else {
     const Designer* designer = FindDesigner(kKind);
     if (designer == nullptr) throw std::runtime_error("no designer registered for ismc_event_triggered");
@@ -376,7 +363,7 @@ Ch2Outcome RunScenario(const Problem& p, const std::string& gains_path, const st
       w.WriteIndex();
       return out;
     }
-    gain = FromGainsJson(d.gains, p, "design_in_process");
+    gain = FromGains(IsmcGainsFromDesign(p, d.gains), "design_in_process");
   }
   const bool eps_given = p.controller.contains("epsilon") && p.controller["epsilon"].is_number();
   const double epsilon = eps_given ? p.controller["epsilon"].get<double>() : gain.design_epsilon;
@@ -394,7 +381,8 @@ Ch2Outcome RunScenario(const Problem& p, const std::string& gains_path, const st
   s["epsilon"] = epsilon;
   s["condition"] = gain.condition;
   s["certified"] = certified;
-  s["certified_rule"] = "designed gain, trigger epsilon <= certified epsilon, delay_max_steps <= certified tau_max";
+  s["certified_rule"] =
+      "gains re-checked by the reader, trigger epsilon <= certified epsilon, delay_max_steps <= certified tau_max";
   if (gain.condition == "thesis_printed") s["note"] = "thesis' printed K with Psi = I (the thesis prints no Psi)";
   const double md = (JsonToMatrix(p.model.at("B")).transpose() * JsonToMatrix(p.model.at("B")))
                         .ldlt()

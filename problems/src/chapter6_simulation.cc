@@ -6,10 +6,9 @@
 //  1. the leader state x_r(t_k) (a set-point [p_r, v_r] of size 4, or a signal
 //     of size 2 read as p_r(t) with v_r = ṗ_r(t));
 //  2. the nominal LQR consensus input (6.3), brackets fixed, offsets δ_i
-//     (online::LqrConsensusController) with K, c from the gains file, from the
-//     registered `lqr_zbf_qp` designer, or — when none is registered — from
-//     the CARE (6.4) solved here with design.Q, design.R (K = R⁻¹BᵀP (6.7)) and
-//     c = design.coupling_gain or 1/(2 min_i Re λ_i(L + B));
+//     (online::LqrConsensusController) with K, c from the gains file or the
+//     registered `lqr_zbf_qp` designer (lqr_consensus_design.cc), read and
+//     re-checked by the gains reader (scenario_gains.h);
 //  3. the deadlock-breaking rule (below) on the nominal input;
 //  4. the safe input: per-agent QPs (6.24) (online::ZbfQpController, exact
 //     2-D solver) or, with controller.qp = centralized, one sparse QP
@@ -61,7 +60,6 @@
 #include <string>
 #include <vector>
 
-#include "concord/design/riccati.h"
 #include "concord/models/double_integrator.h"
 #include "concord/models/rk4_integrator.h"
 #include "concord/online/lqr_consensus_controller.h"
@@ -71,6 +69,7 @@
 #include "concord/online/zbf_qp_controller.h"
 #include "concord/problems/input_error.h"
 #include "concord/problems/results_writer.h"
+#include "concord/problems/scenario_gains.h"
 #include "concord/problems/scenario_registry.h"
 
 namespace concord::problems {
@@ -98,28 +97,6 @@ struct Ch6Config {
 double Number(const nlohmann::json& j, const std::string& key, const std::string& path) {
   if (!j.contains(key) || !j[key].is_number()) throw InputError(path + "." + key, "a number is required", "");
   return j[key].get<double>();
-}
-
-// K (2×4) and c from a gains JSON object: accepts {"K": …, "c"|"coupling_gain": …}
-// at the top level or inside "gains".
-bool GainsFromJson(const nlohmann::json& g, Ch6Config& cfg) {
-  const nlohmann::json* root = &g;
-  if (g.contains("gains") && g["gains"].is_object()) root = &g["gains"];
-  const nlohmann::json& r = *root;
-  if (!r.contains("K")) return false;
-  const Eigen::MatrixXd K = JsonToMatrix(r["K"]);
-  if (K.rows() != 2 || K.cols() != 4) return false;
-  double c = 0.0;
-  if (r.contains("c") && r["c"].is_number()) {
-    c = r["c"].get<double>();
-  } else if (r.contains("coupling_gain") && r["coupling_gain"].is_number()) {
-    c = r["coupling_gain"].get<double>();
-  } else {
-    return false;
-  }
-  cfg.K = K;
-  cfg.c = c;
-  return true;
 }
 
 Ch6Config Configure(const Problem& p, const std::string& gains_path) {
@@ -170,45 +147,24 @@ Ch6Config Configure(const Problem& p, const std::string& gains_path) {
   cfg.goal_tolerance = c.value("goal_tolerance", 0.05);
   cfg.pinning = p.graph.pinning().size() == cfg.n ? p.graph.pinning() : Eigen::VectorXd::Zero(cfg.n);
 
-  // Gains: file, registered designer, or the CARE here.
+  // Gains: the file, or the registered designer in process; either way through the reader.
+  gains::LqrConsensusGains g;
   if (!gains_path.empty()) {
-    std::ifstream in(gains_path);
-    if (!in) throw InputError("--gains", "cannot read the gains file", gains_path);
-    nlohmann::json g;
-    try {
-      in >> g;
-    } catch (const std::exception& e) {
-      throw InputError("--gains", std::string("not valid JSON (") + e.what() + ")", gains_path);
-    }
-    if (!GainsFromJson(g, cfg)) throw InputError("--gains", "needs K (2×4) and c (or coupling_gain)", gains_path);
+    g = LoadLqrConsensusGains(p, gains_path);
     cfg.gains_source = "gains file " + gains_path;
-  } else if (const Designer* d = FindDesigner("lqr_zbf_qp"); d != nullptr) {
+  } else {
+    const Designer* d = FindDesigner("lqr_zbf_qp");
+    if (d == nullptr) throw std::runtime_error("no designer registered for lqr_zbf_qp");
     DesignRequest req;
     req.problem = &p;
     const DesignOutcome out = (*d)(req);
-    if (out.exit_code != 0 || !GainsFromJson(out.gains, cfg))
-      throw std::runtime_error("the lqr_zbf_qp design did not produce K and c: " + out.text);
+    if (out.exit_code != 0 || out.gains.is_null())
+      throw std::runtime_error("the lqr_zbf_qp design did not produce certified gains: " + out.text);
+    g = LqrConsensusGainsFromDesign(p, out.gains);
     cfg.gains_source = "lqr_zbf_qp designer (in process)";
-  } else {
-    const Eigen::MatrixXd Q = JsonToMatrix(p.design["Q"]);
-    const Eigen::MatrixXd R = JsonToMatrix(p.design["R"]);
-    const Eigen::Matrix4d A = models::PlanarDoubleIntegrator::A();
-    const Eigen::Matrix<double, 4, 2> B = models::PlanarDoubleIntegrator::B();
-    const design::RiccatiResult rr =
-        design::SolveContinuousAlgebraicRiccati(A, B, Q, R, Eigen::MatrixXd(), Eigen::MatrixXd());
-    if (rr.status != Status::kSolved) throw std::runtime_error("CARE (6.4) not solved: " + rr.Summary());
-    cfg.K = rr.K;
-    if (p.design.contains("coupling_gain") && p.design["coupling_gain"].is_number()) {
-      cfg.c = p.design["coupling_gain"].get<double>();
-    } else {
-      const Eigen::VectorXcd lam = p.graph.PinnedLaplacianEigenvalues();
-      double min_re = kInf;
-      for (Eigen::Index k = 0; k < lam.size(); ++k) min_re = std::min(min_re, lam[k].real());
-      if (!(min_re > 0.0)) throw InputError("graph.b", "L + B must have eigenvalues with positive real part", "");
-      cfg.c = 1.0 / (2.0 * min_re);  // (Zhang, Lewis and Das 2011), with equality
-    }
-    cfg.gains_source = "CARE (6.4) in process";
   }
+  cfg.K = g.K;
+  cfg.c = g.c;
   return cfg;
 }
 

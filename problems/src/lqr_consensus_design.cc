@@ -7,17 +7,19 @@
 // A − cλ_iBK Hurwitz) and reports its margin.
 //
 // `concord design PROBLEM --json` prints the report (top-level "K", "c", "P",
-// "lemma_6_1": {"hurwitz", "max_real_part"}, …); with -o FILE the gains file
-// (schema "concord.gains" version 1: problem identity, K, c, P, certificate)
-// is written there.
+// "lemma_6_1": {"hurwitz", "max_real_part"}, "certificate", …); with -o FILE
+// the gains file (docs/gains_format.md) is written there, only when its
+// certificate re-checks (gains::CheckCertificate: CARE residual, Lemma 6.1,
+// c ≥ c_min).
 
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <stdexcept>
 
+#include "concord/design/gains_writer.h"
 #include "concord/design/lqr_consensus.h"
+#include "concord/gains/gains_file.h"
 #include "concord/models/double_integrator.h"
 #include "concord/models/status.h"
 #include "concord/problems/input_error.h"
@@ -100,29 +102,30 @@ DesignOutcome DesignLqrZbfQp(const DesignRequest& request) {
   out.text = line;
 
   if (r.status == Status::kSolved) {
-    nlohmann::json g;
-    g["schema"] = "concord.gains";
-    g["schema_version"] = 1;
-    g["controller_kind"] = "lqr_zbf_qp";
-    g["problem"] = {
-        {"name", p.name}, {"source", p.source}, {"num_agents", p.num_agents()}, {"state_dim", 4}, {"input_dim", 2}};
-    g["gains"] = {{"K", MatrixToJson(r.K)}, {"c", r.c}, {"P", MatrixToJson(r.P)}};
-    g["certificate"] = {{"condition", rep["condition"]},
-                        {"status", rep["status"]},
-                        {"riccati_status", rep["riccati"]["status"]},
-                        {"riccati_rel_residual", rep["riccati"]["rel_residual"]},
-                        {"riccati_accuracy_estimate", rep["riccati"]["accuracy_estimate"]},
-                        {"c_min", r.c_min},
-                        {"lemma_6_1_hurwitz", r.lemma_6_1_hurwitz},
-                        {"lemma_6_1_max_real_part", r.lemma_6_1_max_real_part},
-                        {"solve_time_s", r.riccati.solve_time_s}};
-    out.gains = g;
-    if (!request.gains_path.empty()) {
-      std::ofstream f(request.gains_path);
-      if (!f) throw std::runtime_error("cannot write the gains file " + request.gains_path);
-      f << g.dump(2) << '\n';
-      if (!f) throw std::runtime_error("cannot write the gains file " + request.gains_path);
-      out.text += "gains written to " + request.gains_path + "\n";
+    gains::LqrConsensusGains g;
+    g.provenance = design::MakeProvenance(p.name, p.source);
+    g.num_agents = p.num_agents();
+    g.K = r.K;
+    g.c = r.c;
+    g.P = r.P;
+    g.A = A;
+    g.B = B;
+    g.Q = Q;
+    g.R = R;
+    g.eigenvalues = r.eigenvalues;
+    g.riccati_status = std::string(StatusWordRiccati(r.riccati.status));
+    const gains::CertificateCheck check = gains::CheckCertificate(g);
+    rep["certificate"] = {
+        {"passed", check.passed}, {"worst_margin", FiniteOrNull(check.worst)}, {"message", check.message}};
+    if (check.passed) {
+      out.gains = nlohmann::json::parse(gains::FormatGains(g));
+      if (!request.gains_path.empty()) {
+        design::WriteGainsFile(request.gains_path, g);
+        out.text += "gains written to " + request.gains_path + "\n";
+      }
+    } else {
+      out.exit_code = 1;
+      out.text += "no gains file: the certificate does not hold (" + check.message + ")\n";
     }
   }
   return out;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "concord/gains/gains_file.h"
 #include "support/checkers.h"
 
 namespace {
@@ -51,19 +52,23 @@ TEST(LqrConsensusDesign, ThesisChapter6) {
   EXPECT_NEAR(lemma.at("max_real_part").get<double>(), expected, 1e-9);
   EXPECT_LT(expected, 0.0);
 
-  // The gains file: schema, identity, gains, certificate.
+  // The gains file: schema, identity, gains, certificate (docs/gains_format.md),
+  // and the reader's re-check of it.
   std::ifstream in(gains);
   ASSERT_TRUE(in.good());
   nlohmann::json g;
   in >> g;
   EXPECT_EQ(g.at("schema"), "concord.gains");
-  EXPECT_EQ(g.at("schema_version"), 1);
+  EXPECT_EQ(g.at("schema_version"), "2.0");
   EXPECT_EQ(g.at("controller_kind"), "lqr_zbf_qp");
   EXPECT_EQ(g.at("problem").at("num_agents"), 2);
   EXPECT_NEAR(g.at("gains").at("c").get<double>(), 0.5, 1e-12);
   EXPECT_NEAR(g["gains"]["K"][1][3].get<double>(), 1.2030019, 1e-6);
-  EXPECT_TRUE(g.at("certificate").at("lemma_6_1_hurwitz").get<bool>());
-  EXPECT_LE(g["certificate"].at("riccati_rel_residual").get<double>(), 1e-13);
+  EXPECT_NEAR(g["certificate"]["P"][2][2].get<double>(), k2, 1e-12);
+  EXPECT_TRUE(g.at("certificate").at("margins").at("passed").get<bool>());
+  const auto read = concord::gains::ReadLqrConsensusGainsFile(gains);
+  ASSERT_TRUE(read.certified()) << read.message;
+  EXPECT_NEAR(read.gains.c, 0.5, 1e-12);
 }
 
 }  // namespace

@@ -144,7 +144,7 @@ TEST_F(Chapter2Scenario, DesignJsonContractAndTheExportedSdpAgrees) {
   EXPECT_EQ(g["gains"]["K"], s["K"]);
   EXPECT_EQ(g["gains"]["epsilon"], s["epsilon"]);
   EXPECT_TRUE(g["certificate"]["margins"]["passed"].get<bool>());
-  EXPECT_GT(g["certificate"]["margins"]["worst_min_eigenvalue"].get<double>(), 0.0);
+  EXPECT_GT(g["certificate"]["margins"]["worst"].get<double>(), 0.0);
 }
 
 TEST_F(Chapter2Scenario, SimulationWithTheExportedGainReachesBoundedScaledConsensus) {

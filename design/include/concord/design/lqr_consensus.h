@@ -16,6 +16,7 @@
 #include <string>
 
 #include "concord/design/riccati.h"
+#include "concord/gains/lemma_6_1.h"
 #include "concord/models/graph.h"
 
 namespace concord::design {
@@ -58,10 +59,7 @@ LqrConsensusResult DesignLqrConsensus(const Eigen::Ref<const Eigen::MatrixXd>& A
                                       const Eigen::Ref<const Eigen::MatrixXd>& R, const models::Graph& graph,
                                       const LqrConsensusOptions& options = {});
 
-// Lemma 6.1 on its own: spectral abscissa of A − cλ_iBK for each λ_i.
-Eigen::VectorXd ConsensusModeAbscissae(const Eigen::Ref<const Eigen::MatrixXd>& A,
-                                       const Eigen::Ref<const Eigen::MatrixXd>& B,
-                                       const Eigen::Ref<const Eigen::MatrixXd>& K, double c,
-                                       const Eigen::Ref<const Eigen::VectorXcd>& eigenvalues);
+// Lemma 6.1 on its own (shared with the gains reader).
+using gains::ConsensusModeAbscissae;
 
 }  // namespace concord::design

@@ -38,30 +38,20 @@
 
 #include "concord/design/lmi_model.h"
 #include "concord/design/sdp_solver.h"
+#include "concord/gains/theorem_2_1_certificate.h"
 #include "concord/models/status.h"
 
 namespace concord::design {
 
-struct Theorem21Data {
-  Eigen::MatrixXd A;   // n×n
-  Eigen::MatrixXd Ad;  // n×n, A_d
-  Eigen::MatrixXd B;   // n×m, full column rank
-  Eigen::MatrixXd D;   // n×p
-  Eigen::MatrixXd M;   // m×n with M B = I (to 1e-9)
-  // Non-zero Laplacian eigenvalues (> 0) the LMIs must hold for, e.g. {λ_1, λ_{N−1}}.
-  std::vector<double> lambdas;
-  double epsilon = 0.0;  // ε of (2.10), 0 ≤ ε < 1
-  double tau_max = 1.0;  // τ_M > 0 (a real number)
-
-  int n() const { return static_cast<int>(A.rows()); }
-  int m() const { return static_cast<int>(B.cols()); }
-  int p() const { return static_cast<int>(D.cols()); }
-  // D̃ = (I − B M) D of (2.13).
-  Eigen::MatrixXd Dtilde() const;
-  // Throws std::invalid_argument naming the field: sizes ("expects A_d of
-  // size 2×2, got 2×3"), finiteness, M B ≠ I, a λ ≤ 0, ε ∉ [0, 1), τ_M ≤ 0.
-  void Validate() const;
-};
+// The data, the variables and the independent certificate check live in the
+// gains contract (concord/gains/theorem_2_1_certificate.h), which the online
+// side's gains reader shares; the design side uses them under these names.
+using gains::AnalysisVariables;
+using gains::AssembleLmi219;
+using gains::CheckLmi219;
+using gains::Lmi219Variables;
+using gains::LmiCertificate;
+using gains::Theorem21Data;
 
 // M = (BᵀB)⁻¹Bᵀ (the usual choice, docs/thesis_notes.md). Throws when B is not full column rank.
 Eigen::MatrixXd PseudoInverseM(const Eigen::Ref<const Eigen::MatrixXd>& B);
@@ -79,26 +69,6 @@ struct Theorem21Options {
   SdpSolverOptions sdp;
   void Validate() const;  // throws std::invalid_argument
 };
-
-// Independent re-check of an LMI certificate (docs/style.md item 16).
-struct LmiCertificate {
-  std::vector<std::string> names;       // e.g. "-Phi(lambda=1)", "Pt"
-  std::vector<double> min_eigenvalues;  // λ_min of each block, oriented so that > 0 means satisfied
-  bool passed = false;                  // every entry > 0 and finite
-  double worst = std::numeric_limits<double>::quiet_NaN();  // the smallest of them
-};
-
-struct Lmi219Variables {
-  Eigen::MatrixXd Pt, Qt, Rt, Zt, Psit;  // n×n (Psit empty in the ε = 0 form)
-  Eigen::MatrixXd F;                     // m×n
-  double gamma2 = std::numeric_limits<double>::quiet_NaN();
-};
-
-// Φ̃(λ) of (2.19), assembled directly (plain Eigen, no LMI layer). An empty
-// Psit means the ε = 0 form without block row/column e.
-Eigen::MatrixXd AssembleLmi219(const Theorem21Data& data, const Lmi219Variables& v, double lambda);
-// λ_min(−Φ̃(λ_i)) for each λ_i, and λ_min of P̃, Q̃, R̃, Z̃, Ψ̃.
-LmiCertificate CheckLmi219(const Theorem21Data& data, const Lmi219Variables& v);
 
 struct Lmi219Result {
   Status status = Status::kNumericalFailure;                 // of the SDP, downgraded when the certificate fails

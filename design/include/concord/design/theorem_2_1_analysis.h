@@ -30,17 +30,8 @@
 
 namespace concord::design {
 
-struct AnalysisVariables {
-  Eigen::MatrixXd P, Q, R, Z, Psi;  // n×n (Psi empty in the ε = 0 form)
-  double gamma2 = std::numeric_limits<double>::quiet_NaN();
-};
-
-// Φ_a(λ) for gain K, assembled directly (plain Eigen, no LMI layer).
-Eigen::MatrixXd AssembleAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
-                                    const AnalysisVariables& v, double lambda);
-// λ_min(−Φ_a(λ_i)) for each λ_i and λ_min of P, Q, R, Z, Ψ (> 0 = satisfied).
-LmiCertificate CheckAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
-                                const AnalysisVariables& v);
+using gains::AssembleAnalysisLmi;
+using gains::CheckAnalysisLmi;
 
 struct AnalysisResult {
   Status status = Status::kNumericalFailure;                // downgraded to kSolvedInaccurate when the check fails
