@@ -47,6 +47,8 @@ nlohmann::json VectorToJson(const Eigen::Ref<const Eigen::VectorXd>& v) {
   return out;
 }
 
+nlohmann::json FiniteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
 nlohmann::json MatrixToJson(const Eigen::Ref<const Eigen::MatrixXd>& m) {
   nlohmann::json out = nlohmann::json::array();
   for (Eigen::Index i = 0; i < m.rows(); ++i) {

@@ -247,6 +247,8 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
         ctx.problem = &problem;
         ctx.scenario_dir = scenario_dir;
         if (sim.metrics.is_object() && !sim.metrics.empty()) ctx.simulation_summary = &sim.metrics;
+        if (design.metrics.is_object() && !design.metrics.empty()) ctx.design_report = &design.metrics;
+        ctx.gains_path = gains_file;
         ProgressReporter silent(false);
         ctx.progress = options.progress ? options.progress : &silent;
         const ReportSection out = provider.run(ctx);

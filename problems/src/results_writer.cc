@@ -1,5 +1,6 @@
 #include "concord/problems/results_writer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -24,6 +25,15 @@ std::vector<double> TimeSeriesTable::Column(const std::string& name) const {
     return out;
   }
   throw std::out_of_range("TimeSeriesTable: no column '" + name + "'");
+}
+
+TimeSeriesTable TimeSeriesTable::Thinned(int every) const {
+  TimeSeriesTable out;
+  out.columns = columns;
+  every = std::max(1, every);
+  for (size_t r = 0; r < rows.size(); ++r)
+    if (r % every == 0 || r + 1 == rows.size()) out.rows.push_back(rows[r]);
+  return out;
 }
 
 std::string HtmlEscape(const std::string& text) {
@@ -128,10 +138,8 @@ void ResultsWriter::WriteCsv(const std::string& name, const TimeSeriesTable& tab
   std::ostringstream s;
   for (size_t c = 0; c < table.columns.size(); ++c) s << (c ? "," : "") << table.columns[c];
   s << "\n" << std::setprecision(17);
-  every = std::max(1, every);
-  for (size_t r = 0; r < table.rows.size(); ++r) {
-    if (r % every != 0 && r + 1 != table.rows.size()) continue;
-    for (size_t c = 0; c < table.rows[r].size(); ++c) s << (c ? "," : "") << table.rows[r][c];
+  for (const auto& row : table.Thinned(every).rows) {
+    for (size_t c = 0; c < row.size(); ++c) s << (c ? "," : "") << row[c];
     s << "\n";
   }
   WriteText(dir_ / (name + ".csv"), s.str());

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <sstream>
 #include <string>
 
@@ -98,6 +99,9 @@ void Scale(json& m, double f) {
   for (auto& row : m)
     for (auto& x : row) x = x.get<double>() * f;
 }
+
+// gtest prints parameters in test names and logs: the case name, not its bytes.
+void PrintTo(const Tamper& c, std::ostream* os) { *os << c.name; }
 
 class GainsTamper : public ::testing::TestWithParam<Tamper> {};
 

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <sstream>
 #include <string>
 
@@ -64,6 +65,9 @@ TEST(GainsCli, CommittedGainsRunCertified) {
     EXPECT_TRUE(fs::exists(out / "run" / "summary.json"));
   }
 }
+
+// gtest prints parameters in test names and logs: the case name, not its bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 class GainsCliRefusal : public ::testing::TestWithParam<Case> {};
 

@@ -28,11 +28,21 @@ using concord::testing::SourcePath;
 using nlohmann::json;
 
 // Recorded key path (JSON pointer) → its name after the refactoring.
-const std::map<std::string, std::string> kRenamed = {};
+const std::map<std::string, std::string> kRenamed = {
+    // The shared summary header (docs/results_format.md) names it controller_kind in every chapter.
+    {"/controller", "controller_kind"},
+    {"/wall_s", "wall_time_s"},
+};
 
-// Recorded key paths that are no longer compared, with the reason.
+// Recorded key paths that are no longer compared, with the reason: "/path"
+// in every case, or "case/path" in one.
 const std::map<std::string, std::string> kRemoved = {
     {"/certified_rule", "a sentence, not a number: it now says that the gains reader re-checks the certificate"},
+    {"thesis_ch2/failure", "was \"\" when completed; the shared header's failure is null then"},
+    {"thesis_ch2/periodic/failure", "was \"\" when completed; now null, as the header's"},
+    {"thesis_ch2_printed_gain/failure", "was \"\" when completed; the shared header's failure is null then"},
+    {"thesis_ch2_printed_gain/periodic/failure", "was \"\" when completed; now null, as the header's"},
+    {"/gains_source", "a sentence, not a number: now the gains file or \"design_in_process\", for every chapter"},
 };
 
 // Numbers allowed to move: path prefix (case name + JSON pointer) → the
@@ -72,7 +82,7 @@ void Compare(const std::string& name, const std::string& path, const json& want,
     ASSERT_TRUE(got.is_object()) << where << ": expected an object, got " << got.dump();
     for (const auto& [key, value] : want.items()) {
       const std::string sub = path + "/" + Escape(key);
-      if (kRemoved.count(sub)) continue;
+      if (kRemoved.count(sub) || kRemoved.count(name + sub)) continue;
       const auto renamed = kRenamed.find(sub);
       const std::string now = renamed == kRenamed.end() ? key : renamed->second;
       if (!got.contains(now)) {

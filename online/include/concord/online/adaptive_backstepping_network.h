@@ -77,6 +77,8 @@ struct AdaptiveBacksteppingNetworkOptions {
   double event_time_tolerance_s = 1e-10;
   long max_events = 2'000'000;  // stop (kIterationLimit) beyond this many events in total
   long max_steps = 20'000'000;
+  // Called with the fraction of the horizon done (optional).
+  std::function<void(double fraction)> progress;
 
   [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };

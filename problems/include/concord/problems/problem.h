@@ -81,6 +81,9 @@ Eigen::VectorXd JsonToVector(const nlohmann::json& value);
 Eigen::MatrixXd JsonToMatrix(const nlohmann::json& value);
 nlohmann::json VectorToJson(const Eigen::Ref<const Eigen::VectorXd>& v);
 nlohmann::json MatrixToJson(const Eigen::Ref<const Eigen::MatrixXd>& m);
+// A number for JSON output: the value when finite, null otherwise (JSON has
+// no NaN or infinity).
+nlohmann::json FiniteOrNull(double v);
 // A SinusoidSignal from a validated map with `offset` and optional
 // `amplitude`, `frequency_rad_s`, `phase_rad` (see problem_format.md), or
 // from a plain vector (a constant).

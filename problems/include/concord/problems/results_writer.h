@@ -21,6 +21,8 @@ struct TimeSeriesTable {
   void AddRow(std::vector<double> row);
   // Column by name (throws std::out_of_range).
   std::vector<double> Column(const std::string& name) const;
+  // Every k-th row (k ≥ 1) and always the last one.
+  TimeSeriesTable Thinned(int every) const;
 };
 
 class ResultsWriter {

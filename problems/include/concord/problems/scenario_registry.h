@@ -107,6 +107,9 @@ struct ReportContext {
   // that needs the scenario's own run as given takes it from here instead of
   // running it again.
   const nlohmann::json* simulation_summary = nullptr;
+  // The design section's report and gains file when it ran (else null / "").
+  const nlohmann::json* design_report = nullptr;
+  std::string gains_path;
 };
 struct ReportSection {
   std::string title;
