@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
     }
     std::printf("%-20s %4ld %4ld %12.3e %12.3e %8.2f %11.3e %11.3e %s\n", name.c_str(), static_cast<long>(A.rows()),
                 static_cast<long>(B.cols()), tc, ts, ts / tc, rc, rs,
-                std::string(concord::StatusWordRiccati(r.status)).c_str());
+                std::string(concord::problems::StatusWordRiccati(r.status)).c_str());
   }
   std::sort(ratios.begin(), ratios.end());
   const double median_ratio = ratios.empty()      ? std::nan("")

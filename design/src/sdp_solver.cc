@@ -372,7 +372,7 @@ void SdpSolverOptions::Validate() const {
 
 std::string SdpResult::Summary() const {
   std::ostringstream os;
-  os << StatusWordSdp(status) << ": cᵀy = " << primal_objective << ", F0•X = " << dual_objective;
+  os << StatusName(status) << ": cᵀy = " << primal_objective << ", F0•X = " << dual_objective;
   if (dimacs_valid) {
     os << ", DIMACS [";
     for (int k = 0; k < 6; ++k) os << (k ? " " : "") << dimacs.err[k];

@@ -136,14 +136,14 @@ Lmi219Result SolveLmi219(const Theorem21Data& data, const Theorem21Options& opti
     }
     r.gamma = std::sqrt(r.gamma2);
   } else if (r.message.empty()) {
-    r.message = std::string("no certificate: ") + std::string(StatusWordDesign(r.status));
+    r.message = std::string("no certificate: ") + std::string(StatusName(r.status));
   }
   return r;
 }
 
 std::string Lmi219Result::Summary() const {
   std::ostringstream os;
-  os << "LMI (2.19): " << StatusWordDesign(status);
+  os << "LMI (2.19): " << StatusName(status);
   if (certified()) os << ", gamma = " << gamma << ", certificate worst λ_min = " << certificate.worst;
   os << "; SDP " << sdp.Summary();
   if (!message.empty()) os << " — " << message;

@@ -154,7 +154,7 @@ double AnalysisInfeasibility(const Theorem21Data& data, const Eigen::Ref<const E
 
 std::string AnalysisResult::Summary() const {
   std::ostringstream os;
-  os << "analysis LMI (K fixed): " << StatusWordDesign(status);
+  os << "analysis LMI (K fixed): " << StatusName(status);
   if (certified()) os << ", gamma = " << gamma << ", certificate worst λ_min = " << certificate.worst;
   os << "; SDP " << sdp.Summary();
   if (!message.empty()) os << " — " << message;

@@ -54,10 +54,12 @@ ClosedLoopIntegrationResult IntegrateClosedLoop(ClosedLoopSystem& system, const 
   double last_sample = 0.0;
   long k = 1;  // the next sample
   int restarts = 0;
+  long steps_before_restart = 0;  // the integrator's count is per Initialize()
+  const auto steps_so_far = [&] { return steps_before_restart + integ.steps(); };
   bool done = false;
   Eigen::VectorXd xs(x0.size());
   while (!done && !r.failure) {
-    if (r.steps >= o.max_steps) {
+    if (steps_so_far() >= o.max_steps) {
       r.failure = RunFailure{RunStatus::kIterationLimit, integ.t_now(), -1, "step budget exhausted"};
       break;
     }
@@ -70,6 +72,7 @@ ClosedLoopIntegrationResult IntegrateClosedLoop(ClosedLoopSystem& system, const 
         const double next_try = (restarts == 0 ? std::fmin(tried, dt) : tried) * 0.1;
         if (next_try >= o.min_locate_step_s && restarts < o.max_locate_restarts) {
           ++restarts;
+          steps_before_restart += integ.steps();
           integ.Initialize(integ.t_now(), integ.state(), next_try);
           continue;
         }
@@ -77,7 +80,6 @@ ClosedLoopIntegrationResult IntegrateClosedLoop(ClosedLoopSystem& system, const 
       r.failure = system.ClassifyStop(integ.t_now(), integ.state(), integ);
       break;
     }
-    ++r.steps;
     if ((r.failure = system.AfterStep(integ.t_now(), integ.state()))) break;
     std::optional<EventLocation> event;
     if (system.HasEvents()) {
@@ -111,20 +113,24 @@ ClosedLoopIntegrationResult IntegrateClosedLoop(ClosedLoopSystem& system, const 
       const double max_step = o.integrator.max_step_s;
       const double dt0 =
           std::max(max_step > 0.0 ? std::min(integ.next_step_s(), max_step) : integ.next_step_s(), 1e-10);
+      steps_before_restart += integ.steps();
       integ.Initialize(event->t, x, dt0);
       continue;
     }
     done = k > N && integ.t_now() >= T;
   }
   r.completed = !r.failure;
+  r.steps = steps_so_far();
   r.rhs_evaluations = integ.rhs_evaluations();
   r.jacobian_evaluations = integ.jacobian_evaluations();
   if (r.completed) {
     r.t_reached = T;
     r.final_state.resize(x0.size());
+    r.final_time = T;
     integ.Interpolate(std::max(T, integ.t_prev()), r.final_state);
   } else {
     r.t_reached = std::isfinite(r.failure->time_s) ? std::max(last_sample, r.failure->time_s) : last_sample;
+    r.final_time = integ.t_now();
     r.final_state = integ.state();
   }
   return r;

@@ -2,71 +2,26 @@
 
 namespace concord {
 
-std::string_view StatusWordSdp(Status s) {
-  switch (s) {
-    case Status::kSolved: return "optimal";
-    case Status::kSolvedInaccurate: return "inaccurate";
-    case Status::kPrimalInfeasible: return "primal_infeasible";
-    case Status::kDualInfeasible: return "dual_infeasible";
-    case Status::kNoStabilizingSolution: return "numerical_failure";
-    case Status::kIterationLimit: return "iteration_limit";
-    case Status::kNumericalFailure: return "numerical_failure";
-    case Status::kInvalidInput: return "invalid_input";
-  }
-  return "numerical_failure";
-}
-
-std::string_view StatusWordRiccati(Status s) {
-  switch (s) {
-    case Status::kSolved: return "solved";
-    case Status::kSolvedInaccurate: return "inaccurate";
-    case Status::kNoStabilizingSolution: return "no_stabilizing_solution";
-    case Status::kIterationLimit: return "iteration_limit";
-    case Status::kPrimalInfeasible:
-    case Status::kDualInfeasible:
-    case Status::kNumericalFailure: return "numerical_failure";
-    case Status::kInvalidInput: return "invalid_input";
-  }
-  return "numerical_failure";
-}
-
-std::string_view StatusWordDesign(Status s) {
-  switch (s) {
-    case Status::kSolved: return "feasible";
-    case Status::kSolvedInaccurate: return "inaccurate";
-    case Status::kPrimalInfeasible: return "infeasible";
-    case Status::kDualInfeasible: return "unbounded";
-    case Status::kIterationLimit: return "iteration_limit";
-    case Status::kNoStabilizingSolution:
-    case Status::kNumericalFailure: return "numerical_failure";
-    case Status::kInvalidInput: return "invalid_input";
-  }
-  return "numerical_failure";
-}
-
 std::string_view StatusName(Status s) {
   switch (s) {
-    case Status::kSolved: return "kSolved";
-    case Status::kSolvedInaccurate: return "kSolvedInaccurate";
-    case Status::kPrimalInfeasible: return "kPrimalInfeasible";
-    case Status::kDualInfeasible: return "kDualInfeasible";
-    case Status::kNoStabilizingSolution: return "kNoStabilizingSolution";
-    case Status::kIterationLimit: return "kIterationLimit";
-    case Status::kNumericalFailure: return "kNumericalFailure";
-    case Status::kInvalidInput: return "kInvalidInput";
+    case Status::kSolved:
+      return "kSolved";
+    case Status::kSolvedInaccurate:
+      return "kSolvedInaccurate";
+    case Status::kPrimalInfeasible:
+      return "kPrimalInfeasible";
+    case Status::kDualInfeasible:
+      return "kDualInfeasible";
+    case Status::kNoStabilizingSolution:
+      return "kNoStabilizingSolution";
+    case Status::kIterationLimit:
+      return "kIterationLimit";
+    case Status::kNumericalFailure:
+      return "kNumericalFailure";
+    case Status::kInvalidInput:
+      return "kInvalidInput";
   }
   return "kNumericalFailure";
-}
-
-int ExitCodeFor(Status s) {
-  switch (s) {
-    case Status::kSolved:
-    case Status::kPrimalInfeasible:
-    case Status::kDualInfeasible:
-    case Status::kNoStabilizingSolution: return 0;
-    case Status::kInvalidInput: return 2;
-    default: return 1;
-  }
 }
 
 }  // namespace concord

@@ -89,34 +89,34 @@ long SampleCount(double horizon, double period) {
 
 }  // namespace
 
-AdaptiveBacksteppingNetworkResult SimulateAdaptiveBacksteppingNetwork(
-    const models::Graph& graph, const std::vector<BacksteppingAgentSetup>& agents,
-    const AdaptiveBacksteppingNetworkOptions& options) {
+models::ClosedLoopIntegrationOptions NetworkIntegrationOptions(const AdaptiveBacksteppingNetworkOptions& options,
+                                                               int num_agents) {
   std::string why;
   if (options.Validate(&why) != Status::kSolved) throw std::invalid_argument(why);
-  const auto wall_start = std::chrono::steady_clock::now();
-  AdaptiveBacksteppingClosedLoop net(graph, agents);
-  const int N = net.N();
-  const Eigen::VectorXd X0 = net.Start();
-  const double T = options.horizon_s;
-
   models::ClosedLoopIntegrationOptions o;
   o.integrator.method = models::AdaptiveMethod::kDormandPrince5;
   o.integrator.relative_tolerance = options.relative_tolerance;
   o.integrator.absolute_tolerance = options.absolute_tolerance;
   o.integrator.max_step_s = options.max_step_s;
   o.integrator.initial_step_s = std::min(1e-4, options.max_step_s);
-  o.horizon_s = T;
+  o.horizon_s = options.horizon_s;
   o.sample_period_s = options.record_period_s;
-  o.samples = std::max(1L, SampleCount(T, options.record_period_s));
+  o.samples = std::max(1L, SampleCount(options.horizon_s, options.record_period_s));
   o.last_sample_at_horizon = false;
   o.sample_slack_s = 1e-12;
   o.events.time_tolerance_s = options.event_time_tolerance_s;
   o.max_steps = options.max_steps;
-  o.max_events = options.max_events - N;  // the N transmissions at t_0 count too
+  o.max_events = options.max_events - num_agents;  // the N transmissions at t_0 count too
   o.progress = options.progress;
-  const models::ClosedLoopIntegrationResult run = models::IntegrateClosedLoop(net, X0, o);
+  return o;
+}
 
+AdaptiveBacksteppingNetworkResult CollectNetworkResult(const AdaptiveBacksteppingClosedLoop& net,
+                                                       const models::ClosedLoopIntegrationResult& run,
+                                                       const std::vector<BacksteppingAgentSetup>& agents,
+                                                       const AdaptiveBacksteppingNetworkOptions& options) {
+  const int N = net.N();
+  const double T = options.horizon_s;
   AdaptiveBacksteppingNetworkResult r;
   r.status = run.completed                                               ? Status::kSolved
              : run.failure->status == models::RunStatus::kIterationLimit ? Status::kIterationLimit
@@ -167,6 +167,18 @@ AdaptiveBacksteppingNetworkResult SimulateAdaptiveBacksteppingNetwork(
     r.status = Status::kNumericalFailure;
     r.message = "a signal became non-finite";
   }
+  return r;
+}
+
+AdaptiveBacksteppingNetworkResult SimulateAdaptiveBacksteppingNetwork(
+    const models::Graph& graph, const std::vector<BacksteppingAgentSetup>& agents,
+    const AdaptiveBacksteppingNetworkOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const models::ClosedLoopIntegrationOptions o = NetworkIntegrationOptions(options, static_cast<int>(agents.size()));
+  AdaptiveBacksteppingClosedLoop net(graph, agents);
+  const Eigen::VectorXd X0 = net.Start();
+  AdaptiveBacksteppingNetworkResult r =
+      CollectNetworkResult(net, models::IntegrateClosedLoop(net, X0, o), agents, options);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return r;
 }

@@ -66,5 +66,5 @@ controller:
   filter: {rho: [1.0, 1.0], k: [20.0, 30.0], beta: [1.0, 10.0]}   # (5.19)
   rbf: {nodes: 61, lower: -3.0, upper: 3.0, width: 0.1, layout: diagonal}
   # Simulation only (not the law): Rosenbrock 4, tolerance 1e-5 (the defaults; see
-  # problems/src/chapter5_simulator.cc for why an implicit method and this tolerance).
+  # problems/src/chapter5_scenario.cc for why an implicit method and this tolerance).
   integrator: {method: rosenbrock4, tolerance: 1.0e-5}

@@ -71,7 +71,7 @@ controller:
   # because the error estimate is dominated by x_{i,2}, which the step-2 loop slaves
   # to alpha_{i,1} at rates 4.5e4 ... 3e7 1/s; their local errors decay before they
   # reach the outputs. Measured against a 1e-6 run over the first second: outputs
-  # within 8e-5 (1.2e-5 at t > 0.8 s), see problems/src/chapter5_simulator.cc.
+  # within 8e-5 (1.2e-5 at t > 0.8 s), see problems/src/chapter5_scenario.cc.
   integrator: {method: rosenbrock4, tolerance: 1.0e-5, x2_tolerance: 1.0e-3}
 
 # CHOICE: `concord reproduce` runs the first 10 s of case 2 (about 36 s of CPU in

@@ -34,26 +34,26 @@
 #include "concord/design/theorem_2_1_search.h"
 #include "concord/gains/gains_file.h"
 #include "concord/models/status.h"
+#include "concord/problems/command_line_contract.h"
 #include "concord/problems/input_error.h"
 #include "concord/problems/scenario_registry.h"
 
 namespace concord::problems {
 namespace {
 
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 nlohmann::json Mat(const Eigen::MatrixXd& m) { return m.size() ? MatrixToJson(m) : nlohmann::json(nullptr); }
 
 nlohmann::json CertificateJson(const design::LmiCertificate& c) {
   nlohmann::json blocks = nlohmann::json::object();
-  for (size_t i = 0; i < c.names.size(); ++i) blocks[c.names[i]] = Num(c.min_eigenvalues[i]);
-  return {{"passed", c.passed}, {"worst_min_eigenvalue", Num(c.worst)}, {"min_eigenvalue", blocks}};
+  for (size_t i = 0; i < c.names.size(); ++i) blocks[c.names[i]] = FiniteOrNull(c.min_eigenvalues[i]);
+  return {{"passed", c.passed}, {"worst_min_eigenvalue", FiniteOrNull(c.worst)}, {"min_eigenvalue", blocks}};
 }
 
 nlohmann::json SdpJson(const design::SdpResult& s) {
   nlohmann::json j = {{"status", std::string(StatusWordSdp(s.status))},
                       {"iterations", s.iterations},
                       {"solve_time_s", s.solve_time_s},
-                      {"primal_objective", Num(s.primal_objective)},
+                      {"primal_objective", FiniteOrNull(s.primal_objective)},
                       {"message", s.message}};
   if (s.dimacs_valid) j["dimacs"] = std::vector<double>(s.dimacs.err, s.dimacs.err + 6);
   if (s.status == Status::kPrimalInfeasible && !s.primal_infeasibility_certificate.empty()) {
@@ -73,9 +73,9 @@ std::string Word(Status s) { return std::string(StatusWordDesign(s)); }
 nlohmann::json SearchJson(const design::ParameterSearchResult& r, const char* name) {
   return {{"status", r.status == Status::kSolved ? "feasible" : Word(r.status)},
           {"condition", r.condition},
-          {name, Num(r.value)},
-          {"first_uncertified", Num(r.upper)},
-          {"gamma", Num(r.gamma)},
+          {name, FiniteOrNull(r.value)},
+          {"first_uncertified", FiniteOrNull(r.upper)},
+          {"gamma", FiniteOrNull(r.gamma)},
           {"K", Mat(r.K)},
           {"Psi", Mat(r.Psi)},
           {"probes", r.probes},
@@ -155,7 +155,7 @@ DesignOutcome DesignIsmc(const DesignRequest& request) {
   // (2.19) at the file's (ε, τ_M).
   const design::Lmi219Result lmi = design::SolveLmi219(data, lmi_options);
   rep["lmi_2_19"] = {{"status", Word(lmi.status)},
-                     {"gamma", Num(lmi.gamma)},
+                     {"gamma", FiniteOrNull(lmi.gamma)},
                      {"K", Mat(lmi.K)},
                      {"Psi", Mat(lmi.Psi)},
                      {"certificate", CertificateJson(lmi.certificate)},
@@ -177,7 +177,7 @@ DesignOutcome DesignIsmc(const DesignRequest& request) {
   search_options.max_evaluations = evaluations;
   const design::GainSearchResult search = design::SearchTheorem21Gain(data, starts, search_options);
   rep["analysis_search"] = {{"status", search.certified() ? "feasible" : Word(search.status)},
-                            {"gamma", Num(search.gamma)},
+                            {"gamma", FiniteOrNull(search.gamma)},
                             {"K", Mat(search.K)},
                             {"Psi", Mat(search.certified() ? search.best.Psi : Eigen::MatrixXd())},
                             {"K0", Mat(search.K0)},
@@ -194,7 +194,7 @@ DesignOutcome DesignIsmc(const DesignRequest& request) {
     d0.epsilon = 0.0;
     const design::GainSearchResult s0 = design::SearchTheorem21Gain(d0, starts, search_options);
     rep["analysis_search"]["at_epsilon_0"] = {{"status", s0.certified() ? "feasible" : Word(s0.status)},
-                                              {"gamma", Num(s0.gamma)},
+                                              {"gamma", FiniteOrNull(s0.gamma)},
                                               {"K", Mat(s0.K)},
                                               {"evaluations", s0.evaluations}};
     if (s0.certified()) K_eps = s0.K;
@@ -281,15 +281,15 @@ DesignOutcome DesignIsmc(const DesignRequest& request) {
     g.D = data.D;
     g.lambdas = data.lambdas;
     const gains::CertificateCheck check = gains::CheckCertificate(g);
-    selected = {
-        {"condition", gains::ConditionName(g.condition)},
-        {"epsilon", g.epsilon},
-        {"tau_max", g.tau_max},
-        {"gamma", g.gamma},
-        {"K", MatrixToJson(g.K)},
-        {"Psi", MatrixToJson(g.Psi)},
-        {"reason", reason},
-        {"certificate", {{"passed", check.passed}, {"worst_margin", Num(check.worst)}, {"message", check.message}}}};
+    selected = {{"condition", gains::ConditionName(g.condition)},
+                {"epsilon", g.epsilon},
+                {"tau_max", g.tau_max},
+                {"gamma", g.gamma},
+                {"K", MatrixToJson(g.K)},
+                {"Psi", MatrixToJson(g.Psi)},
+                {"reason", reason},
+                {"certificate",
+                 {{"passed", check.passed}, {"worst_margin", FiniteOrNull(check.worst)}, {"message", check.message}}}};
     have_gains = check.passed;
   }
   rep["selected"] = selected;
@@ -300,7 +300,7 @@ DesignOutcome DesignIsmc(const DesignRequest& request) {
       radii.push_back(ev.eigenvalues().cwiseAbs().maxCoeff());
     }
     rep["thesis"] = {{"K", MatrixToJson(thesis_K)},
-                     {"gamma", Num(p.controller.value("thesis_gamma", std::nan("")))},
+                     {"gamma", FiniteOrNull(p.controller.value("thesis_gamma", std::nan("")))},
                      {"spectral_radius_A_minus_lambda_BK", radii},
                      {"lambdas", nonzero}};
   }

@@ -1,6 +1,6 @@
-// Scenario runner of Chapter 3 (issue 7): `concord simulate PROBLEM --out DIR`
-// for controller kind `adaptive_backstepping_event_triggered`, and its section
-// of `concord reproduce`.
+// Chapter 3's part of the scenario skeleton (scenario.h): controller kind
+// `adaptive_backstepping_event_triggered`, for `concord simulate` and its
+// section of `concord reproduce`.
 //
 // Agents: `manipulator` (3.49) with hysteresis (3.50) — φ_{i,1} = 0,
 // φ_{i,2} = sin x_{i,1}, θ_i = −m_i l_i g/(2M_i), b_i = 1/M_i as the
@@ -9,9 +9,11 @@
 // of this runner: ẋ_1 = x_2 + θ_1 sin x_1, ẋ_2 = x_3, ẋ_3 = b u + θ_2 sin x_2
 // + d_amplitude·sin t (φ_1 = (sin x_1, 0), φ_2 = 0, φ_3 = (0, sin x_2)).
 //
-// The closed loop: online::SimulateAdaptiveBacksteppingNetwork (continuous
-// time, Dormand–Prince 5(4) with dense output, trigger instants located
-// between steps to `event_time_tolerance_s`; see adaptive_backstepping_network.h).
+// The closed loop: online::AdaptiveBacksteppingClosedLoop (continuous time,
+// Dormand–Prince 5(4) with dense output, trigger instants located between
+// steps to `event_time_tolerance_s`; adaptive_backstepping_closed_loop.h), on
+// the closed-loop integrator with the options of
+// online::NetworkIntegrationOptions, exactly as SimulateAdaptiveBacksteppingNetwork.
 // Samples every `time.step_s`; horizon `time.horizon_s`.
 //
 // Metrics (summary.json): final_output_disagreement = max_ij |y_i − y_j| at
@@ -22,21 +24,18 @@
 
 #include <Eigen/Core>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <iomanip>
 #include <limits>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "concord/models/backlash_hysteresis.h"
 #include "concord/models/robotic_manipulator.h"
+#include "concord/online/adaptive_backstepping_closed_loop.h"
 #include "concord/online/adaptive_backstepping_network.h"
 #include "concord/problems/input_error.h"
-#include "concord/problems/progress_reporter.h"
-#include "concord/problems/results_writer.h"
-#include "concord/problems/scenario_registry.h"
+#include "concord/problems/scenario.h"
 #include "concord/problems/svg_plot.h"
 
 namespace concord::problems {
@@ -48,12 +47,6 @@ using Bare = std::remove_cv_t<std::remove_pointer_t<T>>;
 
 constexpr const char* kKind = "adaptive_backstepping_event_triggered";
 constexpr const char* kThirdOrder = "strict_feedback_3rd_example";
-
-double Num(const nlohmann::json& j, const char* key, double fallback) {
-  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
-}
-
-nlohmann::json JsonNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 std::shared_ptr<const online::BacksteppingRegressor> ManipulatorRegressor() {
   return online::MakeBacksteppingRegressor(2, 1, [](int q, const auto* x, auto* phi) {
@@ -72,7 +65,7 @@ std::shared_ptr<const online::BacksteppingRegressor> ThirdOrderRegressor() {
   });
 }
 
-online::AdaptiveBacksteppingOptions ControllerOptions(const Problem& p) {
+online::AdaptiveBacksteppingOptions Ch3ControllerOptions(const Problem& p) {
   const nlohmann::json& c = p.controller;
   online::AdaptiveBacksteppingOptions o;
   o.order = p.state_dim;
@@ -85,14 +78,15 @@ online::AdaptiveBacksteppingOptions ControllerOptions(const Problem& p) {
   o.gamma_psi = c["gamma"].get<double>();
   o.zeta = c["zeta"].get<double>();
   o.gamma_theta = c["Gamma"].get<double>();
-  o.gamma_neighbour = Num(c, "Gamma_neighbour", o.gamma_theta);
+  o.gamma_neighbour =
+      c.contains("Gamma_neighbour") ? c["Gamma_neighbour"].get<double>() : o.gamma_theta;  // default: Gamma
   o.trigger.absolute_threshold = c["mu"].get<double>();
   o.trigger.decay_rate_per_s = c["alpha"].get<double>();
   o.trigger.relative_threshold = c["epsilon"].get<double>();
-  o.trigger.min_dwell_s = Num(c, "dwell_time_s", 0.0);
+  o.trigger.min_dwell_s = c.at("dwell_time_s").get<double>();
   o.eta_initial = c["eta0"].get<double>();
   o.eta_decay_per_s = c["eta_decay"].get<double>();
-  o.include_auxiliary_derivative = c.contains("include_dalpha_dz") ? c["include_dalpha_dz"].get<bool>() : true;
+  o.include_auxiliary_derivative = c.at("include_dalpha_dz").get<bool>();
   if (!(o.trigger.relative_threshold < 1.0)) {
     throw InputError("controller.epsilon", "must be < 1 (0 < δ_i < 1 in (3.29))", c["epsilon"].dump());
   }
@@ -109,7 +103,7 @@ struct Ch3Setup {
 
 Ch3Setup Build(const Problem& p) {
   Ch3Setup s;
-  const online::AdaptiveBacksteppingOptions base = ControllerOptions(p);
+  const online::AdaptiveBacksteppingOptions base = Ch3ControllerOptions(p);
   for (int i = 0; i < p.num_agents(); ++i) {
     const nlohmann::json& a = p.agents[i].parameters;
     online::BacksteppingAgentSetup ag;
@@ -118,7 +112,7 @@ Ch3Setup Build(const Problem& p) {
     ag.hysteresis.a = a["hysteresis_a"].get<double>();
     ag.hysteresis.c = a["hysteresis_c"].get<double>();
     ag.hysteresis.H = a["hysteresis_H"].get<double>();
-    ag.u0 = Num(a, "hysteresis_u0", 0.0);
+    ag.u0 = a.at("hysteresis_u0").get<double>();
     if (ag.hysteresis.Validate() != Status::kSolved) {
       throw InputError("agents[" + std::to_string(i) + "].hysteresis", "needs a >= 0 and c > 0", a.dump());
     }
@@ -128,7 +122,7 @@ Ch3Setup Build(const Problem& p) {
       mp.inertia = a["inertia_M"].get<double>();
       mp.mass = a["mass_m"].get<double>();
       mp.length = a["length_l"].get<double>();
-      mp.gravity = Num(a, "gravity", 9.8);
+      mp.gravity = a.at("gravity").get<double>();
       mp.disturbance_gain = a.contains("disturbance") && a["disturbance"] == "zero" ? 0.0 : 1.0;
       ag.plant = std::make_shared<models::RoboticManipulator>(mp);
       ag.regressor = ManipulatorRegressor();
@@ -136,7 +130,7 @@ Ch3Setup Build(const Problem& p) {
     } else if (p.model_kind == kThirdOrder) {
       const Eigen::VectorXd theta = JsonToVector(a["theta"]);
       const double b = a["b"].get<double>();
-      const double amp = Num(a, "d_amplitude", 0.0);
+      const double amp = a.at("d_amplitude").get<double>();
       ag.regressor = ThirdOrderRegressor();
       ag.plant = std::make_shared<online::StrictFeedbackPlant>(
           ag.regressor, theta, b,
@@ -151,8 +145,8 @@ Ch3Setup Build(const Problem& p) {
   const nlohmann::json& c = p.controller;
   s.options.horizon_s = p.time.horizon_s;
   s.options.record_period_s = p.time.step_s;
-  s.options.periodic_sample_period_s = Num(c, "periodic_period_s", 1e-3);
-  s.options.event_time_tolerance_s = Num(c, "event_time_tolerance_s", 1e-9);
+  s.options.periodic_sample_period_s = c.at("periodic_period_s").get<double>();
+  s.options.event_time_tolerance_s = c.at("event_time_tolerance_s").get<double>();
   s.options.max_step_s = std::min(0.01, p.time.step_s);
   return s;
 }
@@ -162,20 +156,14 @@ struct Ch3Run {
   Ch3Setup setup;
 };
 
-nlohmann::json Summary(const Problem& p, const Ch3Run& run) {
+nlohmann::json Ch3Summary(const Problem& p, const Ch3Run& run) {
   const auto& r = run.r;
   nlohmann::json j;
-  j["scenario"] = p.name;
-  j["controller"] = kKind;
   j["model"] = p.model_kind;
   j["order_n"] = p.state_dim;
   j["agents"] = p.num_agents();
-  j["status"] = r.status == Status::kSolved ? "completed" : std::string(StatusName(r.status));
-  j["completed"] = r.status == Status::kSolved;
-  j["horizon_s"] = p.time.horizon_s;
-  j["t_reached_s"] = r.t_reached;
-  j["final_output_disagreement"] = JsonNumber(r.final_output_disagreement);
-  j["max_output_disagreement_last_second"] = JsonNumber(r.max_output_disagreement_last_second);
+  j["final_output_disagreement"] = FiniteOrNull(r.final_output_disagreement);
+  j["max_output_disagreement_last_second"] = FiniteOrNull(r.max_output_disagreement_last_second);
   double y_lo = std::numeric_limits<double>::infinity(), y_hi = -y_lo;
   for (const auto& a : run.setup.agents) {
     y_lo = std::min(y_lo, a.x0[0]);
@@ -187,17 +175,14 @@ nlohmann::json Summary(const Problem& p, const Ch3Run& run) {
   j["periodic_period_s"] = run.setup.options.periodic_sample_period_s;
   j["periodic_updates"] = r.periodic_updates;
   j["update_ratio"] = r.periodic_updates > 0 ? static_cast<double>(r.total_events) / r.periodic_updates : 0.0;
-  j["min_inter_event_time_s"] = JsonNumber(r.min_inter_event_s);
+  j["min_inter_event_time_s"] = FiniteOrNull(r.min_inter_event_s);
   nlohmann::json per = nlohmann::json::array();
-  for (const auto& a : r.agents) per.push_back(JsonNumber(a.min_inter_event_s));
+  for (const auto& a : r.agents) per.push_back(FiniteOrNull(a.min_inter_event_s));
   j["min_inter_event_time_per_agent_s"] = per;
   j["event_time_tolerance_s"] = run.setup.options.event_time_tolerance_s;
   j["max_event_bracket_s"] = r.max_event_bracket_s;
   j["unconverged_event_locations"] = r.unconverged_event_locations;
   j["all_signals_finite"] = r.all_finite;
-  // The same key as the other chapters' runners: the horizon was reached and
-  // every signal stayed finite.
-  j["finite"] = r.all_finite && r.status == Status::kSolved;
   nlohmann::json cgh = nlohmann::json::array();
   bool all_cgh = true;
   for (bool b : run.setup.c_greater_than_H) {
@@ -214,24 +199,8 @@ nlohmann::json Summary(const Problem& p, const Ch3Run& run) {
                      {"steps", r.steps},
                      {"rhs_evaluations", r.rhs_evaluations}};
   j["controller_failures"] = r.controller_failures;
-  j["wall_time_s"] = r.wall_time_s;
   if (!r.message.empty()) j["message"] = r.message;
   return j;
-}
-
-void WriteTable(const std::filesystem::path& path, const std::vector<std::string>& header,
-                const std::vector<std::vector<double>>& cols) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-  out << std::setprecision(12);
-  for (std::size_t c = 0; c < header.size(); ++c) out << (c ? "," : "") << header[c];
-  out << "\n";
-  const std::size_t rows = cols.empty() ? 0 : cols.front().size();
-  for (std::size_t k = 0; k < rows; ++k) {
-    for (std::size_t c = 0; c < cols.size(); ++c) out << (c ? "," : "") << cols[c][k];
-    out << "\n";
-  }
-  if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
 std::vector<double> Strided(const std::vector<double>& v, int stride, int offset) {
@@ -240,14 +209,12 @@ std::vector<double> Strided(const std::vector<double>& v, int stride, int offset
   return out;
 }
 
-std::vector<std::string> WriteResults(const std::filesystem::path& dir, const Problem& p, const Ch3Run& run,
-                                      const std::string& tag) {
+void Ch3WriteResults(Recorder& out, const Problem& p, const Ch3Run& run) {
   const auto& r = run.r;
   const int N = p.num_agents(), n = p.state_dim;
-  std::vector<std::string> files;
   // states.csv, inputs.csv, estimates.csv, events.csv
   {
-    std::vector<std::string> h = {"t"};
+    std::vector<std::string> h = {"t_s"};
     std::vector<std::vector<double>> c = {r.t};
     for (int i = 0; i < N; ++i) {
       for (int m = 0; m < n; ++m) {
@@ -255,11 +222,10 @@ std::vector<std::string> WriteResults(const std::filesystem::path& dir, const Pr
         c.push_back(Strided(r.agents[i].x, n, m));
       }
     }
-    WriteTable(dir / "states.csv", h, c);
-    files.push_back("states.csv");
+    out.Csv("states", TimeSeriesTable::FromColumns(h, c), 1);
   }
   {
-    std::vector<std::string> h = {"t"};
+    std::vector<std::string> h = {"t_s"};
     std::vector<std::vector<double>> c = {r.t};
     for (int i = 0; i < N; ++i) {
       const std::string s = std::to_string(i + 1);
@@ -268,11 +234,10 @@ std::vector<std::string> WriteResults(const std::filesystem::path& dir, const Pr
       c.push_back(r.agents[i].w);
       c.push_back(r.agents[i].v);
     }
-    WriteTable(dir / "inputs.csv", h, c);
-    files.push_back("inputs.csv");
+    out.Csv("inputs", TimeSeriesTable::FromColumns(h, c), 1);
   }
   {
-    std::vector<std::string> h = {"t"};
+    std::vector<std::string> h = {"t_s"};
     std::vector<std::vector<double>> c = {r.t};
     for (int i = 0; i < N; ++i) {
       const std::string s = std::to_string(i + 1);
@@ -288,25 +253,21 @@ std::vector<std::string> WriteResults(const std::filesystem::path& dir, const Pr
       c.push_back(r.agents[i].d_hat);
       c.push_back(r.agents[i].p_hat);
     }
-    WriteTable(dir / "estimates.csv", h, c);
-    files.push_back("estimates.csv");
+    out.Csv("estimates", TimeSeriesTable::FromColumns(h, c), 1);
   }
   {
-    std::ofstream out(dir / "events.csv");
-    out << std::setprecision(15) << "agent,t\n";
-    for (int i = 0; i < N; ++i) {
-      for (double t : r.agents[i].event_times) out << i + 1 << "," << t << "\n";
-    }
-    if (!out) throw std::runtime_error("cannot write " + (dir / "events.csv").string());
-    files.push_back("events.csv");
+    TimeSeriesTable events;
+    events.columns = {"t_s", "agent"};
+    for (int i = 0; i < N; ++i)
+      for (double t : r.agents[i].event_times) events.AddRow({t, static_cast<double>(i + 1)});
+    out.Csv("events", events, 1);
   }
   auto plot = [&](const std::string& name, const std::vector<PlotSeries>& series, const std::string& title,
                   const std::string& ylabel) {
     PlotOptions o;
-    o.title = title + tag;
+    o.title = title;
     o.y_label = ylabel;
-    WriteSvgPlot((dir / name).string(), series, o);
-    files.push_back(name);
+    out.Figure(name.substr(0, name.size() - 4), series, o, title);
   };
   auto per_agent = [&](auto get, const std::string& sym) {
     std::vector<PlotSeries> s;
@@ -355,121 +316,78 @@ std::vector<std::string> WriteResults(const std::filesystem::path& dir, const Pr
     spread.push_back(hi - lo);
   }
   PlotOptions lo;
-  lo.title = "output disagreement max_ij |y_i − y_j|" + tag;
+  lo.title = "output disagreement max_ij |y_i − y_j|";
   lo.y_label = "rad";
   lo.log_y = true;
-  WriteSvgPlot((dir / "output_disagreement.svg").string(), {{"max_ij |y_i − y_j|", r.t, spread, false}}, lo);
-  files.push_back("output_disagreement.svg");
-  return files;
+  out.Figure("output_disagreement", {{"max_ij |y_i − y_j|", r.t, spread, false}}, lo, lo.title);
 }
 
-nlohmann::json RunAndWrite(const Problem& p, const std::filesystem::path& dir, const std::string& tag,
-                           ProgressReporter* progress, std::vector<std::string>* files) {
-  Ch3Run run;
-  run.setup = Build(p);
-  if (progress != nullptr) progress->Begin("simulate " + p.name);
-  run.r = online::SimulateAdaptiveBacksteppingNetwork(p.graph, run.setup.agents, run.setup.options);
-  if (progress != nullptr) progress->End();
-  std::filesystem::create_directories(dir);
-  std::vector<std::string> written = WriteResults(dir, p, run, tag);
-  nlohmann::json summary = Summary(p, run);
-  summary["files"] = written;
-  summary["files"].push_back("summary.json");
-  std::ofstream out(dir / "summary.json");
-  out << summary.dump(2) << "\n";
-  if (!out) throw std::runtime_error("cannot write " + (dir / "summary.json").string());
-  if (files != nullptr) {
-    for (const auto& f : summary["files"]) files->push_back(f.get<std::string>());
-  }
-  return summary;
-}
-
-std::string Fmt(const nlohmann::json& v) { return BriefValueText(v); }
-
-std::string TextSummary(const nlohmann::json& j) {
+std::string Ch3Text(const nlohmann::json& j) {
   std::ostringstream o;
-  o << j["scenario"].get<std::string>() << ": " << j["status"].get<std::string>() << " at t = " << Fmt(j["t_reached_s"])
-    << " s of " << Fmt(j["horizon_s"]) << " s; final_output_disagreement " << Fmt(j["final_output_disagreement"])
-    << " (from " << Fmt(j["initial_output_disagreement"]) << "); events " << j["events_per_agent"].dump() << " = "
-    << Fmt(j["total_events"]) << " vs " << Fmt(j["periodic_updates"]) << " periodic updates at "
-    << Fmt(j["periodic_period_s"]) << " s; min_inter_event_time " << Fmt(j["min_inter_event_time_s"])
-    << " s; all signals finite: " << Fmt(j["all_signals_finite"])
-    << "; hysteresis c_i > H_i holds: " << Fmt(j["hysteresis_assumption_holds"]);
+  o << j["scenario"].get<std::string>() << ": " << j["status"].get<std::string>()
+    << " at t = " << BriefValueText(j["t_reached_s"]) << " s of " << BriefValueText(j["horizon_s"])
+    << " s; final_output_disagreement " << BriefValueText(j["final_output_disagreement"]) << " (from "
+    << BriefValueText(j["initial_output_disagreement"]) << "); events " << j["events_per_agent"].dump() << " = "
+    << BriefValueText(j["total_events"]) << " vs " << BriefValueText(j["periodic_updates"]) << " periodic updates at "
+    << BriefValueText(j["periodic_period_s"]) << " s; min_inter_event_time "
+    << BriefValueText(j["min_inter_event_time_s"])
+    << " s; all signals finite: " << BriefValueText(j["all_signals_finite"])
+    << "; hysteresis c_i > H_i holds: " << BriefValueText(j["hysteresis_assumption_holds"]);
   return o.str();
 }
 
-std::string EscapeHtml(const std::string& text) {
-  std::string out;
-  for (const char ch : text) {
-    if (ch == '<') {
-      out += "&lt;";
-    } else if (ch == '>') {
-      out += "&gt;";
-    } else if (ch == '&') {
-      out += "&amp;";
-    } else {
-      out += ch;
-    }
+class Ch3Scenario final : public ContinuousScenario {
+ public:
+  void Configure(const ScenarioInputs& in) override {
+    p_ = in.problem;
+    run_.setup = Build(*p_);
+    net_ = std::make_unique<online::AdaptiveBacksteppingClosedLoop>(p_->graph, run_.setup.agents);
   }
-  return out;
-}
+  Eigen::VectorXd InitialState() override { return net_->Start(); }
+  models::ClosedLoopIntegrationOptions IntegrationOptions() const override {
+    return online::NetworkIntegrationOptions(run_.setup.options, net_->N());
+  }
+  void Rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> dx) override {
+    net_->Rhs(t, x, dx);
+  }
+  bool HasEvents() const override { return true; }
+  double EventFunction(double t, const Eigen::Ref<const Eigen::VectorXd>& x) override {
+    return net_->EventFunction(t, x);
+  }
+  long ApplyEvents(double t, Eigen::Ref<Eigen::VectorXd> x) override { return net_->ApplyEvents(t, x); }
+  std::optional<models::RunFailure> Sample(double t, const Eigen::Ref<const Eigen::VectorXd>& x) override {
+    return net_->Sample(t, x);
+  }
+  void AfterIntegration(const models::ClosedLoopIntegrationResult& r) override {
+    run_.r = online::CollectNetworkResult(*net_, r, run_.setup.agents, run_.setup.options);
+  }
+  bool SignalsFinite() const override { return run_.r.all_finite; }
+  nlohmann::json Metrics(const RunRecord&) const override { return Ch3Summary(*p_, run_); }
+  void Write(Recorder& out, const RunRecord&) const override { Ch3WriteResults(out, *p_, run_); }
 
-const bool kRegistered = [] {
-  ModelKind m;
-  m.name = kThirdOrder;
-  m.equation = "(3.1) with n = 3";
-  m.doc =
-      "ẋ1 = x2 + θ1 sin x1, ẋ2 = x3, ẋ3 = b u(ω) + θ2 sin x2 + d_amplitude·sin t; u from the hysteresis (3.2) "
-      "(the third-order example of the Chapter 3 runner)";
-  Schema& s = m.parameters;
-  s.Vector("theta", 2, "θ_i = (θ_1, θ_2), unknown to the controller").Required();
-  s.Number("b", "control gain b_i (≠ 0, sign known)").Required();
-  s.Number("d_amplitude", "d_i(t) = d_amplitude·sin t").Default(0.0);
-  s.Number("hysteresis_a", "a_i of (3.2)").Positive().Required();
-  s.Number("hysteresis_c", "c_i of (3.2)").Positive().Required();
-  s.Number("hysteresis_H", "H_i of (3.2)").Required();
-  s.Number("hysteresis_u0", "hysteresis output u_i(0)").Default(0.0);
-  m.state_dim = 3;
-  m.input_dim = 1;
-  RegisterModelKind(std::move(m));
+ private:
+  const Problem* p_ = nullptr;
+  Ch3Run run_;
+  std::unique_ptr<online::AdaptiveBacksteppingClosedLoop> net_;
+};
 
-  RegisterSimulator(kKind, [](const SimulateRequest& r) {
-    SimulateOutcome out;
-    if (!r.gains_path.empty()) {
-      throw InputError("--gains", std::string("controller kind ") + kKind + " has no offline design (no gains file)",
-                       r.gains_path);
-    }
-    out.summary = RunAndWrite(*r.problem, r.out_dir, "", r.progress, nullptr);
-    out.exit_code = out.summary["completed"].get<bool>() ? 0 : 1;
-    out.text = TextSummary(out.summary);
-    return out;
-  });
-  RegisterReportSection(
-      kKind,
-      {"Chapter 3: event-triggered adaptive backstepping consensus with hysteresis", [](const ReportContext& ctx) {
-         ReportSection sec;
-         sec.title =
-             "Chapter 3 (" + ctx.problem->name + "): event-triggered adaptive backstepping leaderless consensus";
-         std::vector<std::string> files;
-         const nlohmann::json j = RunAndWrite(*ctx.problem, ctx.scenario_dir, "", ctx.progress, &files);
-         for (const char* key :
-              {"status", "final_output_disagreement", "initial_output_disagreement", "total_events", "periodic_updates",
-               "update_ratio", "min_inter_event_time_s", "all_signals_finite", "hysteresis_assumption_holds"}) {
-           sec.metrics[key] = j[key];
-         }
-         sec.html = "<p>" + EscapeHtml(TextSummary(j)) + "</p>\n";
-         for (const std::string& f : files) {
-           if (f.ends_with(".svg")) {
-             sec.figures.push_back(f);
-           } else {
-             sec.links.push_back(f);
-           }
-         }
-         sec.exit_code = j["completed"].get<bool>() ? 0 : 1;
-         return sec;
-       }});
-  return true;
-}();
+const bool kRegistered = RegisterScenario([] {
+  ScenarioKind k;
+  k.controller_kind = kKind;
+  k.report_title = "event-triggered adaptive backstepping leaderless consensus";
+  k.make = [] { return std::make_unique<Ch3Scenario>(); };
+  k.text = Ch3Text;
+  k.report_metrics = {"status",
+                      "final_output_disagreement",
+                      "initial_output_disagreement",
+                      "total_events",
+                      "periodic_updates",
+                      "update_ratio",
+                      "min_inter_event_time_s",
+                      "all_signals_finite",
+                      "hysteresis_assumption_holds"};
+  return k;
+}());
 
 }  // namespace
 }  // namespace concord::problems

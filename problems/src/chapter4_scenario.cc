@@ -1,5 +1,5 @@
-// Scenario runner of Chapter 4 (issue 8): `concord simulate PROBLEM --out DIR`
-// for controller kind `rbfnn_fault_tolerant` on reactors (4.44), and its
+// Chapter 4's part of the scenario skeleton (scenario.h): controller kind
+// `rbfnn_fault_tolerant` on reactors (4.44), for `concord simulate` and its
 // section of `concord reproduce` (the run with and without faults).
 //
 // The closed loop is integrated in continuous time: the state is
@@ -14,7 +14,8 @@
 // When a signal blows up — an output reaches its bound (χ → ±∞), a control
 // term is not finite, or the integrator cannot continue — the run ends there
 // with a status word and the time (located by restarting with ever smaller
-// steps down to 1e-10 s), never with a crash or a silent NaN.
+// steps down to 1e-10 s, by the closed-loop integrator), never with a crash
+// or a silent NaN.
 //
 // Metrics (summary.json):
 //  * min_constraint_margin: min over agents and samples of
@@ -26,11 +27,10 @@
 //  * finite: the run reached the horizon and every sample is finite.
 
 #include <Eigen/Core>
-#include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <iomanip>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -41,9 +41,7 @@
 #include "concord/models/nonlinear_reactor.h"
 #include "concord/online/rbfnn_fault_tolerant_controller.h"
 #include "concord/problems/input_error.h"
-#include "concord/problems/progress_reporter.h"
-#include "concord/problems/results_writer.h"
-#include "concord/problems/scenario_registry.h"
+#include "concord/problems/scenario.h"
 #include "concord/problems/svg_plot.h"
 
 namespace concord::problems {
@@ -51,13 +49,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-double Num(const nlohmann::json& j, const char* key, double fallback) {
-  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
-}
-
 // ---- setup from the validated problem ---------------------------------------
 
-online::RbfnnFaultTolerantControllerOptions ControllerOptions(const Problem& p) {
+online::RbfnnFaultTolerantControllerOptions Ch4ControllerOptions(const Problem& p) {
   const nlohmann::json& c = p.controller;
   online::RbfnnFaultTolerantControllerOptions o;
   o.order = 2;
@@ -76,14 +70,14 @@ online::RbfnnFaultTolerantControllerOptions ControllerOptions(const Problem& p) 
   o.rbf.lo = r["lower"].get<double>();
   o.rbf.hi = r["upper"].get<double>();
   o.rbf.width = r["width"].get<double>();
-  const std::string layout = r.contains("layout") ? r["layout"].get<std::string>() : "diagonal";
+  const std::string layout = r.at("layout").get<std::string>();
   o.rbf.layout = layout == "grid" ? online::RbfCentreLayout::kGrid : online::RbfCentreLayout::kDiagonal;
   // Not given by the thesis (stated in the header of
   // rbfnn_fault_tolerant_controller.h): θ̂(0) = 0, ϑ̂(0) = 1, the coupling
   // term of (4.26) that cancels the cross term of (4.15).
-  o.theta_hat0 = Num(c, "theta_hat0", 0.0);
-  o.vartheta_hat0 = Num(c, "vartheta_hat0", 1.0);
-  if (c.contains("last_step_coupling") && c["last_step_coupling"] == "as_printed") {
+  o.theta_hat0 = c.at("theta_hat0").get<double>();
+  o.vartheta_hat0 = c.at("vartheta_hat0").get<double>();
+  if (c.at("last_step_coupling") == "as_printed") {
     o.last_step_coupling = online::LastStepCoupling::kAsPrinted;
   }
   return o;
@@ -109,16 +103,16 @@ std::optional<models::ActuatorFault> Fault(const nlohmann::json& a, int agent) {
   models::ActuatorFault fault;
   fault.onset_s = f["start_s"].get<double>();
   fault.relative_to_onset = false;  // t is absolute time (the schema's statement)
-  fault.rho = models::TimeFunction::Sine(Num(f, "rho_amplitude", 0.0), Num(f, "rho_frequency_rad_s", 0.0),
-                                         Num(f, "rho_offset", 1.0));
-  const double h_amp = Num(f, "h_amplitude", 0.0), h_slope = Num(f, "h_slope", 0.0);
+  fault.rho = models::TimeFunction::Sine(f.at("rho_amplitude").get<double>(), f.at("rho_frequency_rad_s").get<double>(),
+                                         f.at("rho_offset").get<double>());
+  const double h_amp = f.at("h_amplitude").get<double>(), h_slope = f.at("h_slope").get<double>();
   if (h_amp != 0.0 && h_slope != 0.0) {
     throw InputError("agents[" + std::to_string(agent) + "].fault",
                      "h_amplitude and h_slope cannot both be non-zero (h(t) is a sinusoid or a ramp)", "");
   }
-  fault.bias = h_slope != 0.0
-                   ? models::TimeFunction::Linear(h_slope, Num(f, "h_offset", 0.0))
-                   : models::TimeFunction::Sine(h_amp, Num(f, "h_frequency_rad_s", 0.0), Num(f, "h_offset", 0.0));
+  fault.bias = h_slope != 0.0 ? models::TimeFunction::Linear(h_slope, f.at("h_offset").get<double>())
+                              : models::TimeFunction::Sine(h_amp, f.at("h_frequency_rad_s").get<double>(),
+                                                           f.at("h_offset").get<double>());
   if (fault.Validate() != Status::kSolved) {
     throw InputError("agents[" + std::to_string(agent) + "].fault", "coefficients must be finite", "");
   }
@@ -149,7 +143,6 @@ struct Ch4Run {
   double horizon = 0.0;
   double t_reached = 0.0;
   long steps = 0, rhs_evaluations = 0;
-  double wall_s = 0.0;
   double ka = 0.0, kb = 0.0;
   std::vector<std::optional<models::ActuatorFault>> faults;
   std::vector<bool> faults_enabled;
@@ -160,7 +153,7 @@ class ClosedLoop {
  public:
   explicit ClosedLoop(const Problem& p) : p_(p), n_(p.num_agents()) {
     std::string why;
-    const online::RbfnnFaultTolerantControllerOptions o = ControllerOptions(p);
+    const online::RbfnnFaultTolerantControllerOptions o = Ch4ControllerOptions(p);
     ctl_.resize(n_);
     for (int i = 0; i < n_; ++i) {
       if (ctl_[i].Setup(o, &why) != Status::kSolved) throw InputError("controller: " + why);
@@ -354,125 +347,31 @@ Failure Classify(ClosedLoop& loop, double t, const Eigen::VectorXd& state, const
   return f;
 }
 
-Ch4Run Run(const Problem& p, ProgressReporter* progress) {
-  const auto start = std::chrono::steady_clock::now();
-  if (!p.leader || p.leader->signal.size() != 1) throw InputError("leader", "expects a scalar leader y_r(t)", "");
-  ClosedLoop loop(p);
-  Ch4Run run;
-  run.ka = p.controller["k_a"].get<double>();
-  run.kb = p.controller["k_b"].get<double>();
-  run.faults = loop.faults();
-  run.faults_enabled = loop.faults_enabled();
-  const int n = p.num_agents();
-  const double dt = p.time.step_s;
-  run.horizon = p.time.horizon_s;
-
-  models::AdaptiveIntegratorOptions io;
-  io.absolute_tolerance = 1e-8;
-  io.relative_tolerance = 1e-8;
-  io.initial_step_s = std::fmin(1e-4, dt);
-  io.max_step_s = dt;
-  models::AdaptiveIntegrator integ([&loop](double t, const Eigen::Ref<const Eigen::VectorXd>& s,
-                                           Eigen::Ref<Eigen::VectorXd> ds) { loop.Rhs(t, s, ds); },
-                                   io);
-  const Eigen::VectorXd s0 = loop.InitialState();
-  integ.Initialize(0.0, s0);
-
-  Eigen::VectorXd s(s0.size());
-  auto record = [&](double t, const Eigen::VectorXd& state) -> bool {
-    Failure f;
-    if (!loop.Controls(t, state.data(), &f)) {
-      run.failure = f;
-      return false;
-    }
-    Series& r = run.s;
-    r.t.push_back(t);
-    r.yr.push_back(loop.LeaderOutput(t));
-    auto push = [n](std::vector<std::vector<double>>& v) { v.emplace_back(n, kNaN); };
-    for (auto* v : {&r.x1, &r.x2, &r.theta, &r.vartheta, &r.omega, &r.uf, &r.z1, &r.z2, &r.margin, &r.phi1, &r.phi2})
-      push(*v);
-    for (int i = 0; i < n; ++i) {
-      const online::RbfnnFaultTolerantController& c = loop.controller(i);
-      r.x1.back()[i] = state[4 * i];
-      r.x2.back()[i] = state[4 * i + 1];
-      r.theta.back()[i] = state[4 * i + 2];
-      r.vartheta.back()[i] = state[4 * i + 3];
-      r.omega.back()[i] = loop.omega(i);
-      r.uf.back()[i] = loop.actuator_output(i);
-      r.z1.back()[i] = c.z()[0];
-      r.z2.back()[i] = c.z()[1];
-      r.margin.back()[i] = c.last_step().margin;
-      r.phi1.back()[i] = c.phi_squared_norms()[0];
-      r.phi2.back()[i] = c.phi_squared_norms()[1];
-    }
-    return true;
-  };
-
-  bool ok = record(0.0, s0);
-  const long samples = p.time.steps;
-  int restarts = 0;
-  long steps_before_restarts = 0;
-  if (progress != nullptr) progress->Begin("simulate " + p.name);
-  for (long k = 1; ok && k <= samples; ++k) {
-    const double t = (k == samples) ? run.horizon : k * dt;
-    while (integ.t_now() < t) {
-      loop.ClearRhsFailure();
-      const Status st = integ.Step();
-      if (st == Status::kSolved) continue;
-      // A failed step: retry from the last accepted state with a ten times
-      // smaller step until the failure is located to within 1e-10 s.
-      const double tried = std::fmax(integ.t_now() - integ.t_prev(), io.initial_step_s);
-      const double next_try = (restarts == 0 ? std::fmin(tried, dt) : tried) * 0.1;
-      const Failure rhs = loop.rhs_failure();
-      if (next_try >= 1e-10 && restarts < 40) {
-        ++restarts;
-        steps_before_restarts += integ.steps();
-        integ.Initialize(integ.t_now(), integ.state(), next_try);
-        continue;
-      }
-      run.failure = Classify(loop, integ.t_now(), integ.state(), rhs, integ, &run.failure_state);
-      ok = false;
-      break;
-    }
-    if (!ok) break;
-    restarts = 0;
-    integ.Interpolate(t, s);
-    ok = record(t, s);
-    if (progress != nullptr && k % 100 == 0) progress->Update(static_cast<double>(k) / samples);
-  }
-  if (progress != nullptr) progress->End();
-  if (!ok && run.failure.happened && std::isfinite(run.failure.t) &&
-      (run.s.t.empty() || run.failure.t > run.s.t.back())) {
-    // The last finite state, so that the figures show the approach.
-    Failure ignored;
-    if (loop.Controls(integ.t_now(), integ.state().data(), &ignored)) {
-      const Failure keep = run.failure;
-      (void)record(integ.t_now(), integ.state());
-      run.failure = keep;
-    }
-  }
-  run.t_reached = run.s.t.empty() ? 0.0 : run.s.t.back();
-  if (run.failure.happened && std::isfinite(run.failure.t)) run.t_reached = std::fmax(run.t_reached, run.failure.t);
-  run.completed = ok;
-  run.status = ok ? "completed" : run.failure.word;
-  run.steps = steps_before_restarts + integ.steps();
-  run.rhs_evaluations = integ.rhs_evaluations();
-  run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return run;
-}
-
 // ---- metrics, files, figures ---------------------------------------------------
 
-nlohmann::json JsonNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+bool SamplesFinite(const Series& s, int n) {
+  for (std::size_t k = 0; k < s.t.size(); ++k)
+    for (int i = 0; i < n; ++i)
+      for (auto* v : {&s.x1, &s.x2, &s.theta, &s.vartheta, &s.omega, &s.uf, &s.z1, &s.z2})
+        if (!std::isfinite((*v)[k][i])) return false;
+  return true;
+}
 
-nlohmann::json Summary(const Problem& p, const Ch4Run& run) {
+models::RunFailure ToRunFailure(const Failure& f) {
+  models::RunStatus s = models::RunStatus::kIntegrationFailed;
+  if (f.word == "constraint_violated") s = models::RunStatus::kConstraintViolated;
+  if (f.word == "non_finite") s = models::RunStatus::kNonFinite;
+  return {s, f.t, f.agent, f.reason};
+}
+
+nlohmann::json Ch4Summary(const Problem& p, const Ch4Run& run) {
   const Series& s = run.s;
   const int n = p.num_agents();
   double min_margin = std::numeric_limits<double>::infinity(), min_margin_t = kNaN;
   int min_margin_agent = -1;
   double max_u = 0.0, max_uf = 0.0, max_phi = 0.0, sq = 0.0;
   long count = 0;
-  bool finite = run.completed;
+  bool finite = run.completed && SamplesFinite(s, n);
   std::vector<double> agent_rms(n, 0.0), agent_max_z1(n, 0.0);
   long agent_count = 0;
   const double tail_start = 0.8 * run.horizon;
@@ -489,8 +388,6 @@ nlohmann::json Summary(const Problem& p, const Ch4Run& run) {
       max_u = std::fmax(max_u, std::fabs(s.omega[k][i]));
       max_uf = std::fmax(max_uf, std::fabs(s.uf[k][i]));
       max_phi = std::fmax(max_phi, std::fmax(s.phi1[k][i], s.phi2[k][i]));
-      for (auto* v : {&s.x1, &s.x2, &s.theta, &s.vartheta, &s.omega, &s.uf, &s.z1, &s.z2})
-        finite = finite && std::isfinite((*v)[k][i]);
       if (tail) {
         const double e = s.x1[k][i] - s.yr[k];
         sq += e * e;
@@ -514,16 +411,16 @@ nlohmann::json Summary(const Problem& p, const Ch4Run& run) {
   j["finite"] = finite;
   j["horizon_s"] = run.horizon;
   j["t_reached_s"] = run.t_reached;
-  j["min_constraint_margin"] = JsonNumber(min_margin);
+  j["min_constraint_margin"] = FiniteOrNull(min_margin);
   j["min_constraint_margin_agent"] = min_margin_agent + 1;
-  j["min_constraint_margin_time_s"] = JsonNumber(min_margin_t);
-  j["tracking_rms_last_20pct"] = count > 0 ? JsonNumber(std::sqrt(sq / count)) : nlohmann::json(nullptr);
-  j["max_abs_input"] = JsonNumber(max_u);
-  j["max_abs_actuator_output"] = JsonNumber(max_uf);
-  j["max_phi_squared_norm"] = JsonNumber(max_phi);
+  j["min_constraint_margin_time_s"] = FiniteOrNull(min_margin_t);
+  j["tracking_rms_last_20pct"] = count > 0 ? FiniteOrNull(std::sqrt(sq / count)) : nlohmann::json(nullptr);
+  j["max_abs_input"] = FiniteOrNull(max_u);
+  j["max_abs_actuator_output"] = FiniteOrNull(max_uf);
+  j["max_phi_squared_norm"] = FiniteOrNull(max_phi);
   if (run.failure.happened) {
     j["failure"] = {{"status", run.failure.word},
-                    {"time_s", JsonNumber(run.failure.t)},
+                    {"time_s", FiniteOrNull(run.failure.t)},
                     {"agent", run.failure.agent + 1},
                     {"reason", run.failure.reason},
                     {"last_finite_state", run.failure_state}};
@@ -535,11 +432,11 @@ nlohmann::json Summary(const Problem& p, const Ch4Run& run) {
     nlohmann::json a;
     a["agent"] = i + 1;
     a["tracking_rms_last_20pct"] =
-        agent_count > 0 ? JsonNumber(std::sqrt(agent_rms[i] / agent_count)) : nlohmann::json(nullptr);
-    a["max_abs_z1_last_20pct"] = agent_count > 0 ? JsonNumber(agent_max_z1[i]) : nlohmann::json(nullptr);
+        agent_count > 0 ? FiniteOrNull(std::sqrt(agent_rms[i] / agent_count)) : nlohmann::json(nullptr);
+    a["max_abs_z1_last_20pct"] = agent_count > 0 ? FiniteOrNull(agent_max_z1[i]) : nlohmann::json(nullptr);
     if (!s.t.empty()) {
-      a["final_theta_hat"] = JsonNumber(s.theta.back()[i]);
-      a["final_vartheta_hat"] = JsonNumber(s.vartheta.back()[i]);
+      a["final_theta_hat"] = FiniteOrNull(s.theta.back()[i]);
+      a["final_vartheta_hat"] = FiniteOrNull(s.vartheta.back()[i]);
     }
     const auto& f = run.faults[i];
     a["fault_enabled"] = run.faults_enabled[i] && f.has_value();
@@ -560,11 +457,8 @@ nlohmann::json Summary(const Problem& p, const Ch4Run& run) {
   j["integrator"] = {{"method", "dormand_prince5"}, {"relative_tolerance", 1e-8},
                      {"absolute_tolerance", 1e-8},  {"max_step_s", p.time.step_s},
                      {"steps", run.steps},          {"rhs_evaluations", run.rhs_evaluations}};
-  j["wall_time_s"] = run.wall_s;
   return j;
 }
-
-std::string TextSummary(const nlohmann::json& j);
 
 // One CSV table: time (and y_r), then the per-agent columns of each block.
 TimeSeriesTable Table(const Series& s, bool with_yr,
@@ -601,19 +495,18 @@ std::vector<PlotSeries> AgentSeries(const Series& s, const std::vector<std::vect
   return out;
 }
 
-void WriteFigures(ResultsWriter& w, const Ch4Run& run, const std::string& tag) {
-  const Series& s = run.s;
+void WriteFigures(Recorder& w, const Series& s, double ka, double kb) {
   auto plot = [&](const std::string& name, const std::vector<PlotSeries>& series, const std::string& title,
                   const std::string& ylabel) {
     PlotOptions o;
-    o.title = title + tag;
+    o.title = title;
     o.y_label = ylabel;
-    w.WriteFigure(name, series, o, title);
+    w.Figure(name, series, o, title);
   };
   std::vector<PlotSeries> outputs = AgentSeries(s, s.x1, "x_{i,1}");
   outputs.push_back({"y_r", s.t, s.yr, false});
-  outputs.push_back({"−k_a", s.t, std::vector<double>(s.t.size(), -run.ka), false});
-  outputs.push_back({"k_b", s.t, std::vector<double>(s.t.size(), run.kb), false});
+  outputs.push_back({"−k_a", s.t, std::vector<double>(s.t.size(), -ka), false});
+  outputs.push_back({"k_b", s.t, std::vector<double>(s.t.size(), kb), false});
   plot("fig4_4_outputs", outputs, "Fig. 4.4: outputs x_{i,1}, leader y_r and the bounds (4.2)", "x_{i,1}");
   plot("fig4_5_states_x2", AgentSeries(s, s.x2, "x_{i,2}"), "Fig. 4.5: states x_{i,2}", "x_{i,2}");
   std::vector<PlotSeries> est = AgentSeries(s, s.theta, "θ̂");
@@ -627,36 +520,15 @@ void WriteFigures(ResultsWriter& w, const Ch4Run& run, const std::string& tag) {
   plot("fig4_8_errors", err, "Fig. 4.8: errors z_{i,1} (4.6) and z_{i,2}", "error");
 }
 
-// Runs, writes CSVs, figures, summary.json and index.html into `dir`;
-// returns the summary. `files` receives the written files (relative to dir).
-nlohmann::json RunAndWrite(const Problem& p, const std::filesystem::path& dir, const std::string& tag,
-                           ProgressReporter* progress, std::vector<std::string>* files) {
-  const Ch4Run run = Run(p, progress);
-  ResultsWriter w(dir, "Chapter 4: " + p.name + tag);
-  const Series& s = run.s;
-  const int every = p.output.contains("csv_every") ? p.output["csv_every"].get<int>() : 1;
-  w.WriteCsv("states", Table(s, true, {{"x1", &s.x1}, {"x2", &s.x2}}), every);
-  w.WriteCsv("inputs", Table(s, false, {{"omega", &s.omega}, {"uF", &s.uf}}), every);
-  w.WriteCsv("estimates", Table(s, false, {{"theta_hat", &s.theta}, {"vartheta_hat", &s.vartheta}}), every);
-  w.WriteCsv("errors", Table(s, false, {{"z1", &s.z1}, {"z2", &s.z2}, {"phi1_sq", &s.phi1}, {"phi2_sq", &s.phi2}}),
-             every);
-  const bool figures = !p.output.contains("figures") || p.output["figures"].get<bool>();
-  if (figures) WriteFigures(w, run, tag);
-  nlohmann::json summary = Summary(p, run);
-  w.Finish(summary, TextSummary(summary), files);
-  return summary;
-}
-
-std::string Fmt(const nlohmann::json& v) { return BriefValueText(v); }
-
-std::string TextSummary(const nlohmann::json& j) {
+std::string Ch4Text(const nlohmann::json& j) {
   std::ostringstream o;
-  o << j["scenario"].get<std::string>() << ": " << j["status"].get<std::string>() << " at t = " << Fmt(j["t_reached_s"])
-    << " s of " << Fmt(j["horizon_s"]) << " s; min_constraint_margin " << Fmt(j["min_constraint_margin"])
-    << ", tracking_rms_last_20pct " << Fmt(j["tracking_rms_last_20pct"]) << ", max_abs_input "
-    << Fmt(j["max_abs_input"]) << ", finite " << Fmt(j["finite"]);
+  o << j["scenario"].get<std::string>() << ": " << j["status"].get<std::string>()
+    << " at t = " << BriefValueText(j["t_reached_s"]) << " s of " << BriefValueText(j["horizon_s"])
+    << " s; min_constraint_margin " << BriefValueText(j["min_constraint_margin"]) << ", tracking_rms_last_20pct "
+    << BriefValueText(j["tracking_rms_last_20pct"]) << ", max_abs_input " << BriefValueText(j["max_abs_input"])
+    << ", finite " << BriefValueText(j["finite"]);
   if (!j["failure"].is_null()) {
-    o << "\n  " << j["failure"]["status"].get<std::string>() << " at t = " << Fmt(j["failure"]["time_s"])
+    o << "\n  " << j["failure"]["status"].get<std::string>() << " at t = " << BriefValueText(j["failure"]["time_s"])
       << " s: " << j["failure"]["reason"].get<std::string>();
   }
   return o.str();
@@ -670,63 +542,144 @@ Problem WithoutFaults(const Problem& p) {
   return q;
 }
 
-const bool kRegistered = [] {
-  RegisterSimulator("rbfnn_fault_tolerant", [](const SimulateRequest& r) {
-    SimulateOutcome out;
-    if (!r.gains_path.empty()) {
-      throw InputError("--gains", "controller kind rbfnn_fault_tolerant has no offline design (no gains file)",
-                       r.gains_path);
+class Ch4Scenario final : public ContinuousScenario {
+ public:
+  void Configure(const ScenarioInputs& in) override {
+    p_ = in.problem;
+    const Problem& p = *p_;
+    if (!p.leader || p.leader->signal.size() != 1) throw InputError("leader", "expects a scalar leader y_r(t)", "");
+    loop_ = std::make_unique<ClosedLoop>(p);
+    run_.ka = p.controller["k_a"].get<double>();
+    run_.kb = p.controller["k_b"].get<double>();
+    run_.faults = loop_->faults();
+    run_.faults_enabled = loop_->faults_enabled();
+    run_.horizon = p.time.horizon_s;
+  }
+
+  Eigen::VectorXd InitialState() override { return loop_->InitialState(); }
+
+  models::ClosedLoopIntegrationOptions IntegrationOptions() const override {
+    const double dt = p_->time.step_s;
+    models::ClosedLoopIntegrationOptions o;
+    o.integrator.absolute_tolerance = 1e-8;
+    o.integrator.relative_tolerance = 1e-8;
+    o.integrator.initial_step_s = std::fmin(1e-4, dt);
+    o.integrator.max_step_s = dt;
+    o.horizon_s = p_->time.horizon_s;
+    o.sample_period_s = dt;
+    o.samples = p_->time.steps;
+    o.locate_failures = true;  // down to 1e-10 s, at most 40 retries per sample interval
+    o.min_locate_step_s = 1e-10;
+    o.max_locate_restarts = 40;
+    return o;
+  }
+
+  void Rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> dx) override {
+    loop_->Rhs(t, x, dx);
+  }
+  void BeforeStep() override { loop_->ClearRhsFailure(); }
+
+  std::optional<models::RunFailure> Sample(double t, const Eigen::Ref<const Eigen::VectorXd>& x) override {
+    Failure f;
+    if (Record(t, x, &f)) return std::nullopt;
+    run_.failure = f;
+    return ToRunFailure(f);
+  }
+
+  models::RunFailure ClassifyStop(double t, const Eigen::VectorXd& x,
+                                  const models::AdaptiveIntegrator& integrator) override {
+    run_.failure = Classify(*loop_, t, x, loop_->rhs_failure(), integrator, &run_.failure_state);
+    return ToRunFailure(run_.failure);
+  }
+
+  void AfterIntegration(const models::ClosedLoopIntegrationResult& r) override {
+    // The last finite state, so that the figures show the approach.
+    if (r.completed || !run_.failure.happened || !std::isfinite(run_.failure.t)) return;
+    if (!run_.s.t.empty() && !(run_.failure.t > run_.s.t.back())) return;
+    Failure ignored;
+    if (loop_->Controls(r.final_time, r.final_state.data(), &ignored)) {
+      const Failure keep = run_.failure;
+      (void)Record(r.final_time, r.final_state, &ignored);
+      run_.failure = keep;
     }
-    out.summary = RunAndWrite(*r.problem, r.out_dir, "", r.progress, nullptr);
-    out.exit_code = out.summary["completed"].get<bool>() ? 0 : 1;
-    out.text = TextSummary(out.summary);
-    return out;
-  });
-  RegisterReportSection(
-      "rbfnn_fault_tolerant",
-      {"Chapter 4: RBFNN fault-tolerant consensus, with and without actuator faults", [](const ReportContext& ctx) {
-         ReportSection sec;
-         sec.title = "Chapter 4 (" + ctx.problem->name + "): fault-tolerant constrained consensus, faults on and off";
-         std::ostringstream html;
-         bool all_ok = true;
-         for (const bool faulty : {true, false}) {
-           const std::string sub = faulty ? "with_faults" : "without_faults";
-           const Problem q = faulty ? *ctx.problem : WithoutFaults(*ctx.problem);
-           std::vector<std::string> files;
-           // The run with the file's faults is the simulation section's, when it ran.
-           const bool reuse = faulty && ctx.simulation_summary != nullptr;
-           const nlohmann::json j = reuse ? *ctx.simulation_summary
-                                          : RunAndWrite(q, ctx.scenario_dir / sub,
-                                                        faulty ? " (faults)" : " (no faults)", ctx.progress, &files);
-           if (reuse) sec.links.push_back("simulation/index.html");
-           // A definite finding: the run reached the horizon, or it ended where
-           // an output reached its bound (located in time). Anything else is not.
-           all_ok = all_ok && (j["completed"].get<bool>() || j["status"] == "constraint_violated");
-           for (const char* key : {"status", "t_reached_s", "min_constraint_margin", "tracking_rms_last_20pct",
-                                   "max_abs_input", "finite"}) {
-             sec.metrics[sub + "." + key] = j[key];
-           }
-           if (!j["failure"].is_null()) {
-             sec.metrics[sub + ".failure_time_s"] = j["failure"]["time_s"];
-             sec.metrics[sub + ".failure_reason"] = j["failure"]["reason"];
-           }
-           html << "<p><b>" << (faulty ? "With the faults of the file" : "Without faults") << ":</b> "
-                << HtmlEscape(TextSummary(j)) << "</p>\n";
-           for (const std::string& f : files) {
-             const std::string rel = sub + "/" + f;
-             if (f.ends_with(".svg")) {
-               sec.figures.push_back(rel);
-             } else {
-               sec.links.push_back(rel);
-             }
-           }
-         }
-         sec.html = html.str();
-         sec.exit_code = all_ok ? 0 : 1;
-         return sec;
-       }});
-  return true;
-}();
+  }
+
+  bool SignalsFinite() const override { return SamplesFinite(run_.s, p_->num_agents()); }
+
+  nlohmann::json Metrics(const RunRecord& rr) const override {
+    Ch4Run run = run_;
+    run.completed = rr.completed;
+    run.status = rr.failure ? models::RunStatusWord(rr.failure->status) : "completed";
+    run.t_reached = rr.t_reached_s;
+    run.steps = rr.integration.steps;
+    run.rhs_evaluations = rr.integration.rhs_evaluations;
+    return Ch4Summary(*p_, run);
+  }
+
+  void Write(Recorder& w, const RunRecord&) const override {
+    const Series& s = run_.s;
+    const int every = p_->output.at("csv_every").get<int>();
+    w.Csv("states", Table(s, true, {{"x1", &s.x1}, {"x2", &s.x2}}), every);
+    w.Csv("inputs", Table(s, false, {{"omega", &s.omega}, {"uF", &s.uf}}), every);
+    w.Csv("estimates", Table(s, false, {{"theta_hat", &s.theta}, {"vartheta_hat", &s.vartheta}}), every);
+    w.Csv("errors", Table(s, false, {{"z1", &s.z1}, {"z2", &s.z2}, {"phi1_sq", &s.phi1}, {"phi2_sq", &s.phi2}}), every);
+    if (w.figures()) WriteFigures(w, s, run_.ka, run_.kb);
+  }
+
+ private:
+  // One sample; false (with the failure) when the controls cannot be evaluated.
+  bool Record(double t, const Eigen::Ref<const Eigen::VectorXd>& state, Failure* f) {
+    const int n = p_->num_agents();
+    ClosedLoop& loop = *loop_;
+    if (!loop.Controls(t, state.data(), f)) return false;
+    Series& r = run_.s;
+    r.t.push_back(t);
+    r.yr.push_back(loop.LeaderOutput(t));
+    auto push = [n](std::vector<std::vector<double>>& v) { v.emplace_back(n, kNaN); };
+    for (auto* v : {&r.x1, &r.x2, &r.theta, &r.vartheta, &r.omega, &r.uf, &r.z1, &r.z2, &r.margin, &r.phi1, &r.phi2})
+      push(*v);
+    for (int i = 0; i < n; ++i) {
+      const online::RbfnnFaultTolerantController& c = loop.controller(i);
+      r.x1.back()[i] = state[4 * i];
+      r.x2.back()[i] = state[4 * i + 1];
+      r.theta.back()[i] = state[4 * i + 2];
+      r.vartheta.back()[i] = state[4 * i + 3];
+      r.omega.back()[i] = loop.omega(i);
+      r.uf.back()[i] = loop.actuator_output(i);
+      r.z1.back()[i] = c.z()[0];
+      r.z2.back()[i] = c.z()[1];
+      r.margin.back()[i] = c.last_step().margin;
+      r.phi1.back()[i] = c.phi_squared_norms()[0];
+      r.phi2.back()[i] = c.phi_squared_norms()[1];
+    }
+    return true;
+  }
+
+  const Problem* p_ = nullptr;
+  std::unique_ptr<ClosedLoop> loop_;
+  Ch4Run run_;
+};
+
+const bool kRegistered = RegisterScenario([] {
+  ScenarioKind k;
+  k.controller_kind = "rbfnn_fault_tolerant";
+  k.report_title = "fault-tolerant constrained consensus, faults on and off";
+  k.make = [] { return std::make_unique<Ch4Scenario>(); };
+  k.text = Ch4Text;
+  // A definite finding: the run reached the horizon, or it ended where an
+  // output reached its bound (located in time). Anything else is not.
+  k.report_finding = [](const nlohmann::json& s) {
+    return s.at("completed").get<bool>() || s.at("status") == "constraint_violated";
+  };
+  k.report_metrics = {"status",        "t_reached_s", "min_constraint_margin", "tracking_rms_last_20pct",
+                      "max_abs_input", "finite",      "failure.time_s",        "failure.reason"};
+  k.nominal_name = "with_faults";
+  k.nominal_caption = "With the faults of the file";
+  k.variants = [](const Problem&) {
+    return std::vector<ScenarioVariant>{{"without_faults", "Without faults", WithoutFaults}};
+  };
+  return k;
+}());
 
 }  // namespace
 }  // namespace concord::problems

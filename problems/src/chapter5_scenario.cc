@@ -1,7 +1,7 @@
-// Scenario runner of Chapter 5 (issue 9): `concord simulate PROBLEM --out DIR`
-// for controller kind `nussbaum_mimo` on the MIMO strict-feedback agents of
-// Section 5.4 (model `mimo_strict_feedback`, case1 square / case2
-// non-square), and its section of `concord reproduce`.
+// Chapter 5's part of the scenario skeleton (scenario.h): controller kind
+// `nussbaum_mimo` on the MIMO strict-feedback agents of Section 5.4 (model
+// `mimo_strict_feedback`, case1 square / case2 non-square), for
+// `concord simulate` and its section of `concord reproduce`.
 //
 // The closed loop is integrated in continuous time: the state is
 // [x_i (4), adaptive state of online::NussbaumMimoController (8)] for every
@@ -67,9 +67,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <iomanip>
 #include <limits>
 #include <memory>
@@ -82,9 +80,7 @@
 #include "concord/models/mimo_square_agent.h"
 #include "concord/online/nussbaum_mimo_controller.h"
 #include "concord/problems/input_error.h"
-#include "concord/problems/progress_reporter.h"
-#include "concord/problems/results_writer.h"
-#include "concord/problems/scenario_registry.h"
+#include "concord/problems/scenario.h"
 #include "concord/problems/svg_plot.h"
 
 namespace concord::problems {
@@ -103,7 +99,7 @@ std::vector<models::TimeFunction> Bounds(const nlohmann::json& j) {
   return out;
 }
 
-online::NussbaumMimoControllerOptions ControllerOptions(const Problem& p, int inputs) {
+online::NussbaumMimoControllerOptions Ch5ControllerOptions(const Problem& p, int inputs) {
   const nlohmann::json& c = p.controller;
   online::NussbaumMimoControllerOptions o;
   o.order = 2;
@@ -124,8 +120,7 @@ online::NussbaumMimoControllerOptions ControllerOptions(const Problem& p, int in
   o.filter_k = JsonToVector(c["filter"]["k"]);
   o.filter_beta = JsonToVector(c["filter"]["beta"]);
   const nlohmann::json& r = c["rbf"];
-  o.rbf.layout = r.value("layout", std::string("diagonal")) == "grid" ? online::RbfCentreLayout::kGrid
-                                                                      : online::RbfCentreLayout::kDiagonal;
+  o.rbf.layout = r.at("layout") == "grid" ? online::RbfCentreLayout::kGrid : online::RbfCentreLayout::kDiagonal;
   o.rbf.nodes = r["nodes"].get<int>();
   o.rbf.lo = r["lower"].get<double>();
   o.rbf.hi = r["upper"].get<double>();
@@ -141,13 +136,13 @@ class ClosedLoop {
     if (!p.leader || p.leader->signal.size() != kOutputs) {
       throw InputError("leader", "expects a leader y_r(t) with 2 entries", "");
     }
-    case2_ = p.model.value("case", std::string("case1")) == "case2";
+    case2_ = p.agents.front().parameters.at("case") == "case2";
     inputs_ = case2_ ? 3 : 2;
     const int n = p.num_agents();
-    const online::NussbaumMimoControllerOptions o = ControllerOptions(p, inputs_);
+    const online::NussbaumMimoControllerOptions o = Ch5ControllerOptions(p, inputs_);
     controllers_.resize(n);
     for (int i = 0; i < n; ++i) {
-      const double sign = p.agents[i].parameters.value("gain_sign", 1.0);
+      const double sign = p.agents[i].parameters.at("gain_sign").get<double>();
       signs_.push_back(sign);
       if (case2_) {
         nonsquare_.push_back(std::make_unique<models::MimoNonsquareAgent>(
@@ -355,134 +350,18 @@ struct Ch5Run {
   double t_reached = 0.0;
   long steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0;
   int jacobian_colours = 0;
-  double wall_s = 0.0;
   bool case2 = false;
   int block = 0, input_count = 2, agents = 0;
 };
 
-Ch5Run Run(const Problem& p, ProgressReporter* progress) {
-  const auto start = std::chrono::steady_clock::now();
-  ClosedLoop loop(p);
-  Ch5Run run;
-  run.case2 = loop.case2();
-  run.block = loop.block();
-  run.input_count = loop.inputs();
-  run.agents = p.num_agents();
-  run.horizon = p.time.horizon_s;
-  const double dt = p.time.step_s;
-  const nlohmann::json& ij = p.controller["integrator"];
-  models::AdaptiveIntegratorOptions io;
-  io.method = ij["method"].get<std::string>() == "dormand_prince5" ? models::AdaptiveMethod::kDormandPrince5
-                                                                   : models::AdaptiveMethod::kRosenbrock4;
-  io.absolute_tolerance = ij["tolerance"].get<double>();
-  io.relative_tolerance = io.absolute_tolerance;
-  io.initial_step_s = std::fmin(ij["initial_step_s"].get<double>(), dt);
-  io.max_step_s = ij["max_step_s"].get<double>();
-  // x_{i,2}'s own tolerance (`x2_tolerance`, default `tolerance`): the error
-  // scale of those entries is multiplied by x2_tolerance / tolerance.
-  if (ij.contains("x2_tolerance") && !ij["x2_tolerance"].is_null() &&
-      io.method == models::AdaptiveMethod::kRosenbrock4) {
-    const double w = ij["x2_tolerance"].get<double>() / io.absolute_tolerance;
-    io.error_weight = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(loop.block()) * p.num_agents());
-    for (int i = 0; i < p.num_agents(); ++i)
-      io.error_weight.segment(loop.block() * i + kOutputs, kOutputs).setConstant(w);
-  }
-  models::AdaptiveIntegrator integ(
-      [&loop](double t, const Eigen::Ref<const Eigen::VectorXd>& s, Eigen::Ref<Eigen::VectorXd> ds) {
-        loop.Rhs(t, s, ds);
-      },
-      io,
-      [&loop](double t, const Eigen::Ref<const Eigen::VectorXd>& s, Eigen::Ref<Eigen::MatrixXd> dfds,
-              Eigen::Ref<Eigen::VectorXd> dfdt) { loop.Jacobian(t, s, dfds, dfdt); });
-  const Eigen::VectorXd s0 = loop.InitialState();
-  integ.Initialize(0.0, s0);
-
-  auto record = [&](double t, const Eigen::VectorXd& s) -> bool {
-    std::string why;
-    if (!loop.Controls(t, s, &why)) {
-      run.status = "controller_failed";
-      run.reason = why;
-      return false;
-    }
-    run.min_margin = std::fmin(run.min_margin, loop.MinMargin(t, s));
-    run.max_abs_u = std::fmax(run.max_abs_u, loop.inputs_now().cwiseAbs().maxCoeff());
-    run.t.push_back(t);
-    run.state.push_back(s);
-    run.inputs.push_back(loop.inputs_now());
-    Eigen::MatrixXd g(2, run.agents), r(2, run.agents);
-    for (int i = 0; i < run.agents; ++i) {
-      const online::NussbaumMimoController& c = loop.controller(i);
-      g.col(i) = c.gains();
-      for (int m = 0; m < 2; ++m) r(m, i) = 0.5 * c.adaptive_state()[c.theta_index(m)] * c.phi_squared_norms()[m];
-    }
-    run.gains.push_back(g);
-    run.rbf.push_back(r);
-    run.t_reached = t;
-    return true;
-  };
-  bool ok = record(0.0, s0);
-  if (progress != nullptr) progress->Begin("simulate " + p.name);
-  const long samples = p.time.steps;
-  Eigen::VectorXd s(s0.size());
-  for (long k = 1; ok && k <= samples; ++k) {
-    const double t = (k == samples) ? run.horizon : k * dt;
-    while (ok && integ.t_now() < t) {
-      if (integ.Step() != Status::kSolved) {
-        run.status = "integration_failed";
-        run.reason = std::string(models::IntegrationStopName(integ.last_stop())) + std::string(" at t = ") +
-                     std::to_string(integ.t_now()) + " s";
-        run.t_reached = integ.t_now();
-        ok = false;
-        break;
-      }
-      // Every accepted step: margin and input there too (the violent start
-      // lies between the first samples).
-      std::string why;
-      if (!loop.Controls(integ.t_now(), integ.state(), &why)) {
-        run.status = "controller_failed";
-        run.reason = why + std::string(" at t = ") + std::to_string(integ.t_now()) + " s";
-        run.t_reached = integ.t_now();
-        run.min_margin = std::fmin(run.min_margin, loop.MinMargin(integ.t_now(), integ.state()));
-        ok = false;
-        break;
-      }
-      run.min_margin = std::fmin(run.min_margin, loop.MinMargin(integ.t_now(), integ.state()));
-      run.max_abs_u = std::fmax(run.max_abs_u, loop.inputs_now().cwiseAbs().maxCoeff());
-    }
-    if (!ok) break;
-    integ.Interpolate(t, s);
-    ok = record(t, s);
-    if (progress != nullptr && k % 100 == 0) progress->Update(static_cast<double>(k) / samples);
-  }
-  if (progress != nullptr) progress->End();
-  run.completed = ok;
-  if (ok) run.status = "completed";
-  run.steps = integ.steps();
-  run.rhs_evaluations = loop.rhs_calls();  // the integrator's and the Jacobian's
-  run.jacobian_colours = loop.colours();
-  run.jacobian_evaluations = integ.jacobian_evaluations();
-  run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return run;
-}
-
-nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-nlohmann::json Summary(const Problem& p, const Ch5Run& run, const std::vector<double>& signs) {
+nlohmann::json Ch5Summary(const Problem& p, const Ch5Run& run, const std::vector<double>& signs) {
   nlohmann::json j;
-  j["scenario"] = p.name;
-  j["chapter"] = 5;
   j["case"] = run.case2 ? "case2" : "case1";
-  j["status"] = run.status;
-  j["completed"] = run.completed;
-  j["horizon_s"] = run.horizon;
-  j["t_reached_s"] = run.t_reached;
-  j["min_constraint_margin"] = NumberOrNull(run.min_margin);
-  j["max_abs_input"] = NumberOrNull(run.max_abs_u);
-  bool finite = run.completed;
+  j["min_constraint_margin"] = FiniteOrNull(run.min_margin);
+  j["max_abs_input"] = FiniteOrNull(run.max_abs_u);
   double sum = 0.0, theta_max = 0.0, rbf_max = 0.0;
   long count = 0;
   for (size_t k = 0; k < run.t.size(); ++k) {
-    finite = finite && run.state[k].allFinite() && run.inputs[k].allFinite();
     const Eigen::VectorXd yr = p.leader->Evaluate(run.t[k]);
     for (int i = 0; i < run.agents; ++i) {
       const int b = run.block * i;
@@ -496,7 +375,6 @@ nlohmann::json Summary(const Problem& p, const Ch5Run& run, const std::vector<do
     }
     rbf_max = std::fmax(rbf_max, run.rbf[k].maxCoeff());
   }
-  j["finite"] = finite;
   j["tracking_rms_last_20pct"] = run.completed && count > 0 ? nlohmann::json(std::sqrt(sum / count)) : nullptr;
   j["rbf_max_theta_hat"] = theta_max;
   j["rbf_max_term"] = rbf_max;
@@ -514,20 +392,16 @@ nlohmann::json Summary(const Problem& p, const Ch5Run& run, const std::vector<do
   j["rhs_evaluations"] = run.rhs_evaluations;
   j["jacobian_evaluations"] = run.jacobian_evaluations;
   j["jacobian_colours"] = run.jacobian_colours;
-  j["wall_s"] = run.wall_s;
-  j["failure"] =
-      run.completed ? nlohmann::json(nullptr) : nlohmann::json({{"status", run.status}, {"reason", run.reason}});
   return j;
 }
 
-std::string Fmt(const nlohmann::json& v) { return BriefValueText(v); }
-
-std::string TextSummary(const nlohmann::json& j) {
+std::string Ch5Text(const nlohmann::json& j) {
   std::ostringstream o;
-  o << j["scenario"].get<std::string>() << ": " << j["status"].get<std::string>() << " at t = " << Fmt(j["t_reached_s"])
-    << " s of " << Fmt(j["horizon_s"]) << " s; min_constraint_margin " << Fmt(j["min_constraint_margin"])
-    << ", tracking_rms_last_20pct " << Fmt(j["tracking_rms_last_20pct"]) << ", max_abs_input "
-    << Fmt(j["max_abs_input"]) << ", finite " << Fmt(j["finite"]) << ", rbf_max_term " << Fmt(j["rbf_max_term"]);
+  o << j["scenario"].get<std::string>() << ": " << j["status"].get<std::string>()
+    << " at t = " << BriefValueText(j["t_reached_s"]) << " s of " << BriefValueText(j["horizon_s"])
+    << " s; min_constraint_margin " << BriefValueText(j["min_constraint_margin"]) << ", tracking_rms_last_20pct "
+    << BriefValueText(j["tracking_rms_last_20pct"]) << ", max_abs_input " << BriefValueText(j["max_abs_input"])
+    << ", finite " << BriefValueText(j["finite"]) << ", rbf_max_term " << BriefValueText(j["rbf_max_term"]);
   if (!j["failure"].is_null()) o << "\n  " << j["failure"]["reason"].get<std::string>();
   return o.str();
 }
@@ -578,9 +452,9 @@ PlotSeries Thinned(PlotSeries s, int columns) {
   return s;
 }
 
-void WriteResults(ResultsWriter& w, const Problem& p, const Ch5Run& run, const std::string& tag) {
+void Ch5WriteResults(Recorder& w, const Problem& p, const Ch5Run& run) {
   const int n = run.agents;
-  const int every = p.output.contains("csv_every") ? p.output["csv_every"].get<int>() : 1;
+  const int every = p.output.at("csv_every").get<int>();
   TimeSeriesTable states, inputs, adaptive;
   states.columns = {"t_s", "y_r_1", "y_r_2", "k_a_1", "k_a_2", "k_b_1", "k_b_2"};
   inputs.columns = {"t_s"};
@@ -615,20 +489,20 @@ void WriteResults(ResultsWriter& w, const Problem& p, const Ch5Run& run, const s
     inputs.AddRow(std::move(ri));
     adaptive.AddRow(std::move(ra));
   }
-  w.WriteCsv("states", states, every);
-  w.WriteCsv("inputs", inputs, every);
-  w.WriteCsv("adaptive", adaptive, every);
+  w.Csv("states", states, every);
+  w.Csv("inputs", inputs, every);
+  w.Csv("adaptive", adaptive, every);
   const bool figures = !p.output.contains("figures") || p.output["figures"].get<bool>();
   if (!figures) return;
   const int f0 = run.case2 ? 10 : 5;  // Figs. 5.5–5.9 (case 1), 5.10–5.13 (case 2)
   auto plot = [&](const std::string& name, const std::vector<PlotSeries>& series, const std::string& title,
                   const std::string& ylabel) {
     PlotOptions o;
-    o.title = title + tag;
+    o.title = title;
     o.y_label = ylabel;
     std::vector<PlotSeries> thin;
     for (const PlotSeries& s : series) thin.push_back(Thinned(s, o.width_px));
-    w.WriteFigure(name, thin, o, title);
+    w.Figure(name, thin, o, title);
   };
   auto column = [&](const TimeSeriesTable& tab, const std::string& name) {
     return PlotSeries{name, tab.Column("t_s"), tab.Column(name), false};
@@ -669,78 +543,154 @@ void WriteResults(ResultsWriter& w, const Problem& p, const Ch5Run& run, const s
   plot("fig5_9_gain" + std::string(run.case2 ? "_case2" : ""), g, f9 + ": Nussbaum gains N(ζ_{i,p})", "N(ζ_{i,2})");
 }
 
-nlohmann::json RunAndWrite(const Problem& p, const std::filesystem::path& dir, const std::string& tag,
-                           ProgressReporter* progress, std::vector<std::string>* files) {
-  const Ch5Run run = Run(p, progress);
-  std::vector<double> signs;
-  for (const AgentSpec& a : p.agents) signs.push_back(a.parameters.value("gain_sign", 1.0));
-  ResultsWriter w(dir, "Chapter 5: " + p.name + tag);
-  WriteResults(w, p, run, tag);
-  nlohmann::json summary = Summary(p, run, signs);
-  w.Finish(summary, TextSummary(summary), files);
-  return summary;
-}
-
 // Case 1 with agent `agent`'s control gain sign flipped (the controller is
 // not told): the unknown-direction variant reported beside the nominal run.
 Problem Flipped(const Problem& p, int agent) {
   Problem q = p;
   q.name = p.name + "_flipped";
-  q.agents[agent].parameters["gain_sign"] = -q.agents[agent].parameters.value("gain_sign", 1.0);
+  q.agents[agent].parameters["gain_sign"] = -q.agents[agent].parameters.at("gain_sign").get<double>();
   return q;
 }
 
-bool Definite(const nlohmann::json& j) { return j["completed"].get<bool>() && j["finite"].get<bool>(); }
+class Ch5Scenario final : public ContinuousScenario {
+ public:
+  void Configure(const ScenarioInputs& in) override {
+    p_ = in.problem;
+    loop_ = std::make_unique<ClosedLoop>(*p_);
+    run_.case2 = loop_->case2();
+    run_.block = loop_->block();
+    run_.input_count = loop_->inputs();
+    run_.agents = p_->num_agents();
+    run_.horizon = p_->time.horizon_s;
+  }
 
-const bool kRegistered = [] {
-  RegisterSimulator("nussbaum_mimo", [](const SimulateRequest& r) {
-    SimulateOutcome out;
-    if (!r.gains_path.empty()) {
-      throw InputError("--gains", "controller kind nussbaum_mimo has no offline design (no gains file)", r.gains_path);
+  Eigen::VectorXd InitialState() override { return loop_->InitialState(); }
+
+  models::ClosedLoopIntegrationOptions IntegrationOptions() const override {
+    const Problem& p = *p_;
+    const ClosedLoop& loop = *loop_;
+    const double dt = p.time.step_s;
+    const nlohmann::json& ij = p.controller["integrator"];
+    models::ClosedLoopIntegrationOptions o;
+    models::AdaptiveIntegratorOptions& io = o.integrator;
+    io.method = ij["method"].get<std::string>() == "dormand_prince5" ? models::AdaptiveMethod::kDormandPrince5
+                                                                     : models::AdaptiveMethod::kRosenbrock4;
+    io.absolute_tolerance = ij["tolerance"].get<double>();
+    io.relative_tolerance = io.absolute_tolerance;
+    io.initial_step_s = std::fmin(ij["initial_step_s"].get<double>(), dt);
+    io.max_step_s = ij["max_step_s"].get<double>();
+    // x_{i,2}'s own tolerance (`x2_tolerance`, default `tolerance`): the error
+    // scale of those entries is multiplied by x2_tolerance / tolerance.
+    if (ij.contains("x2_tolerance") && !ij["x2_tolerance"].is_null() &&
+        io.method == models::AdaptiveMethod::kRosenbrock4) {
+      const double w = ij["x2_tolerance"].get<double>() / io.absolute_tolerance;
+      io.error_weight = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(loop.block()) * p.num_agents());
+      for (int i = 0; i < p.num_agents(); ++i)
+        io.error_weight.segment(loop.block() * i + kOutputs, kOutputs).setConstant(w);
     }
-    out.summary = RunAndWrite(*r.problem, r.out_dir, "", r.progress, nullptr);
-    out.exit_code = Definite(out.summary) ? 0 : 1;
-    out.text = TextSummary(out.summary);
-    return out;
-  });
-  RegisterReportSection(
-      "nussbaum_mimo",
-      {"Chapter 5: Nussbaum-gain MIMO consensus under time-varying output constraints", [](const ReportContext& ctx) {
-         ReportSection sec;
-         const Problem& p = *ctx.problem;
-         sec.title = "Chapter 5 (" + p.name + "): unknown control directions, time-varying asymmetric constraints";
-         std::ostringstream html;
-         bool all_ok = true;
-         bool any_flipped = false;
-         for (const AgentSpec& a : p.agents) any_flipped = any_flipped || a.parameters.value("gain_sign", 1.0) < 0.0;
-         // Case 1 as given is nominal: run the flipped-sign variant (agent 1) beside it.
-         const bool also_flipped = p.model.value("case", std::string("case1")) == "case1" && !any_flipped;
-         std::vector<std::pair<std::string, Problem>> runs{{"nominal", p}};
-         if (also_flipped) runs.emplace_back("agent1_sign_flipped", Flipped(p, 0));
-         for (const auto& [sub, q] : runs) {
-           std::vector<std::string> files;
-           // The nominal run is the simulation section's, when it ran.
-           const bool reuse = sub == "nominal" && ctx.simulation_summary != nullptr;
-           const nlohmann::json j =
-               reuse ? *ctx.simulation_summary
-                     : RunAndWrite(q, ctx.scenario_dir / sub, " (" + sub + ")", ctx.progress, &files);
-           if (reuse) sec.links.push_back("simulation/index.html");
-           all_ok = all_ok && Definite(j);
-           for (const char* key : {"status", "min_constraint_margin", "tracking_rms_last_20pct", "max_abs_input",
-                                   "finite", "rbf_max_term"}) {
-             sec.metrics[sub + "." + key] = j[key];
-           }
-           html << "<p><b>" << HtmlEscape(sub) << ":</b> " << HtmlEscape(TextSummary(j)) << "</p>\n";
-           for (const std::string& f : files) {
-             (f.ends_with(".svg") ? sec.figures : sec.links).push_back(sub + "/" + f);
-           }
-         }
-         sec.html = html.str();
-         sec.exit_code = all_ok ? 0 : 1;
-         return sec;
-       }});
-  return true;
-}();
+    o.horizon_s = p.time.horizon_s;
+    o.sample_period_s = dt;
+    o.samples = p.time.steps;
+    return o;
+  }
+
+  void Rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> dx) override {
+    loop_->Rhs(t, x, dx);
+  }
+  bool HasJacobian() const override { return true; }
+  void Jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> dfdx,
+                Eigen::Ref<Eigen::VectorXd> dfdt) override {
+    loop_->Jacobian(t, x, dfdx, dfdt);
+  }
+
+  // Every accepted step: the margin and the input there too (the violent
+  // start lies between the first samples).
+  std::optional<models::RunFailure> AfterStep(double t, const Eigen::Ref<const Eigen::VectorXd>& x) override {
+    std::string why;
+    if (!loop_->Controls(t, x, &why)) {
+      run_.min_margin = std::fmin(run_.min_margin, loop_->MinMargin(t, x));
+      return models::RunFailure{models::RunStatus::kControllerFailed, t, -1,
+                                why + std::string(" at t = ") + std::to_string(t) + " s"};
+    }
+    run_.min_margin = std::fmin(run_.min_margin, loop_->MinMargin(t, x));
+    run_.max_abs_u = std::fmax(run_.max_abs_u, loop_->inputs_now().cwiseAbs().maxCoeff());
+    return std::nullopt;
+  }
+
+  // One sample; a failure when the controls cannot be evaluated there.
+  std::optional<models::RunFailure> Sample(double t, const Eigen::Ref<const Eigen::VectorXd>& s) override {
+    ClosedLoop& loop = *loop_;
+    Ch5Run& run = run_;
+    std::string why;
+    if (!loop.Controls(t, s, &why)) return models::RunFailure{models::RunStatus::kControllerFailed, t, -1, why};
+    run.min_margin = std::fmin(run.min_margin, loop.MinMargin(t, s));
+    run.max_abs_u = std::fmax(run.max_abs_u, loop.inputs_now().cwiseAbs().maxCoeff());
+    run.t.push_back(t);
+    run.state.push_back(s);
+    run.inputs.push_back(loop.inputs_now());
+    Eigen::MatrixXd g(2, run.agents), r(2, run.agents);
+    for (int i = 0; i < run.agents; ++i) {
+      const online::NussbaumMimoController& c = loop.controller(i);
+      g.col(i) = c.gains();
+      for (int m = 0; m < 2; ++m) r(m, i) = 0.5 * c.adaptive_state()[c.theta_index(m)] * c.phi_squared_norms()[m];
+    }
+    run.gains.push_back(g);
+    run.rbf.push_back(r);
+    return std::nullopt;
+  }
+
+  models::RunFailure ClassifyStop(double t, const Eigen::VectorXd&, const models::AdaptiveIntegrator& integ) override {
+    return {models::RunStatus::kIntegrationFailed, t, -1,
+            std::string(models::IntegrationStopName(integ.last_stop())) + " at t = " + std::to_string(t) + " s"};
+  }
+
+  bool SignalsFinite() const override {
+    for (size_t k = 0; k < run_.t.size(); ++k)
+      if (!run_.state[k].allFinite() || !run_.inputs[k].allFinite()) return false;
+    return true;
+  }
+
+  nlohmann::json Metrics(const RunRecord& rr) const override {
+    Ch5Run run = run_;
+    run.completed = rr.completed;
+    run.steps = rr.integration.steps;
+    run.rhs_evaluations = loop_->rhs_calls();  // the integrator's and the Jacobian's
+    run.jacobian_colours = loop_->colours();
+    run.jacobian_evaluations = rr.integration.jacobian_evaluations;
+    std::vector<double> signs;
+    for (const AgentSpec& a : p_->agents) signs.push_back(a.parameters.at("gain_sign").get<double>());
+    return Ch5Summary(*p_, run, signs);
+  }
+
+  void Write(Recorder& w, const RunRecord&) const override { Ch5WriteResults(w, *p_, run_); }
+
+ private:
+  const Problem* p_ = nullptr;
+  std::unique_ptr<ClosedLoop> loop_;
+  Ch5Run run_;
+};
+
+const bool kRegistered = RegisterScenario([] {
+  ScenarioKind k;
+  k.controller_kind = "nussbaum_mimo";
+  k.report_title = "unknown control directions, time-varying asymmetric constraints";
+  k.make = [] { return std::make_unique<Ch5Scenario>(); };
+  k.text = Ch5Text;
+  k.definite = [](const nlohmann::json& s) { return s.at("completed").get<bool>() && s.at("finite").get<bool>(); };
+  k.report_metrics = {"status", "min_constraint_margin", "tracking_rms_last_20pct", "max_abs_input",
+                      "finite", "rbf_max_term"};
+  // Case 1 as given is nominal: the report runs the flipped-sign variant (agent 1) beside it.
+  k.variants = [](const Problem& p) {
+    bool any_flipped = false;
+    for (const AgentSpec& a : p.agents) any_flipped = any_flipped || a.parameters.at("gain_sign").get<double>() < 0.0;
+    std::vector<ScenarioVariant> v;
+    if (p.agents.front().parameters.at("case") == "case1" && !any_flipped)
+      v.push_back({"agent1_sign_flipped", "agent1_sign_flipped", [](const Problem& q) { return Flipped(q, 0); }});
+    return v;
+  };
+  k.nominal_caption = "nominal";
+  return k;
+}());
 
 }  // namespace
 }  // namespace concord::problems

@@ -22,6 +22,7 @@
 #include "concord/gains/gains_file.h"
 #include "concord/models/double_integrator.h"
 #include "concord/models/status.h"
+#include "concord/problems/command_line_contract.h"
 #include "concord/problems/input_error.h"
 #include "concord/problems/scenario_registry.h"
 
@@ -33,8 +34,6 @@ nlohmann::json ComplexVectorJson(const Eigen::VectorXcd& v) {
   for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back({{"re", v(i).real()}, {"im", v(i).imag()}});
   return out;
 }
-
-nlohmann::json FiniteOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 DesignOutcome DesignLqrZbfQp(const DesignRequest& request) {
   if (request.problem == nullptr) throw std::invalid_argument("lqr_zbf_qp designer: no problem given");

@@ -27,6 +27,22 @@ std::vector<double> TimeSeriesTable::Column(const std::string& name) const {
   throw std::out_of_range("TimeSeriesTable: no column '" + name + "'");
 }
 
+TimeSeriesTable TimeSeriesTable::FromColumns(std::vector<std::string> names,
+                                             const std::vector<std::vector<double>>& columns) {
+  if (names.size() != columns.size())
+    throw std::invalid_argument("TimeSeriesTable::FromColumns: " + std::to_string(names.size()) + " names for " +
+                                std::to_string(columns.size()) + " columns");
+  TimeSeriesTable t;
+  t.columns = std::move(names);
+  const size_t rows = columns.empty() ? 0 : columns.front().size();
+  for (const auto& c : columns)
+    if (c.size() != rows) throw std::invalid_argument("TimeSeriesTable::FromColumns: columns of unequal length");
+  t.rows.assign(rows, std::vector<double>(columns.size()));
+  for (size_t c = 0; c < columns.size(); ++c)
+    for (size_t r = 0; r < rows; ++r) t.rows[r][c] = columns[c][r];
+  return t;
+}
+
 TimeSeriesTable TimeSeriesTable::Thinned(int every) const {
   TimeSeriesTable out;
   out.columns = columns;

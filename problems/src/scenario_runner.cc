@@ -26,7 +26,7 @@ bool UsesGains(const ScenarioKind& kind, const Problem& p) {
 }
 
 bool Definite(const ScenarioKind& kind, const nlohmann::json& s) {
-  return kind.definite ? kind.definite(s) : s.at("completed").get<bool>();
+  return kind.definite ? kind.definite(s) : s.at("completed").get<bool>() && s.at("finite").get<bool>();
 }
 
 bool ReportFinding(const ScenarioKind& kind, const nlohmann::json& s) {
@@ -60,7 +60,13 @@ void PutHeader(nlohmann::json& s, const Problem& p, const RunRecord& run, bool f
   s["horizon_s"] = run.horizon_s;
   s["t_reached_s"] = run.t_reached_s;
   s["wall_time_s"] = run.wall_time_s;
-  s["failure"] = RunFailureJson(run.failure);
+  // A chapter may add details to its failure object (e.g. the last finite state).
+  const nlohmann::json f = RunFailureJson(run.failure);
+  if (f.is_object() && s.contains("failure") && s["failure"].is_object()) {
+    for (const auto& item : f.items()) s["failure"][item.key()] = item.value();
+  } else {
+    s["failure"] = f;
+  }
 }
 
 double Seconds(std::chrono::steady_clock::time_point t0) {

@@ -49,7 +49,7 @@ gains::IsmcGains FromLmi(const design::Theorem21Data& d, const design::Lmi219Res
   g.D = d.D;
   g.lambdas = d.lambdas;
   g.lmi = r.variables;
-  g.solver_status = std::string(StatusWordSdp(r.sdp.status));
+  g.solver_status = r.sdp.status == Status::kSolved ? "optimal" : "not_optimal";  // the `concord sdp` word
   return g;
 }
 

@@ -1,5 +1,5 @@
 // `concord design problems/data/thesis_ch6.yaml` through the lqr_zbf_qp
-// designer (problems/src/lqr_consensus_design.cc): the Chapter 6 gains, the
+// designer (problems/src/chapter6_design.cc): the Chapter 6 gains, the
 // coupling gain and the Lemma 6.1 certificate, checked against analysis.
 
 #include <gtest/gtest.h>

@@ -239,7 +239,6 @@ TEST(RiccatiFailure, UnreachableUnstableModeCare) {
   B << 0.0, 1.0;
   const RiccatiResult r = SolveContinuousAlgebraicRiccati(A, B, Q, R);
   EXPECT_EQ(r.status, Status::kNoStabilizingSolution) << r.Summary();
-  EXPECT_EQ(ExitCodeFor(r.status), 0);
 }
 
 TEST(RiccatiFailure, UnreachableUnstableModeDare) {

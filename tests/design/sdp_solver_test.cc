@@ -213,7 +213,7 @@ TEST(SdplibHinf, NeverOptimalAboveToleranceAndComparedWithReferenceRuns) {
     const auto csdp = runs.count("csdp") ? runs.at("csdp") : std::vector<std::string>(24, "-");
     const auto sdpa = runs.count("sdpa") ? runs.at("sdpa") : std::vector<std::string>(24, "-");
     std::printf("%-7s %-18s %-15.8g %-15.3g %-9d | %-26s %-15s | %-12s %-15s\n", name.c_str(),
-                std::string(StatusWordSdp(r.status)).c_str(), r.primal_objective, worst, r.iterations, csdp[6].c_str(),
+                std::string(StatusName(r.status)).c_str(), r.primal_objective, worst, r.iterations, csdp[6].c_str(),
                 csdp[11].c_str(), sdpa[6].c_str(), sdpa[11].c_str());
     if (r.status == Status::kSolved) {
       ASSERT_TRUE(r.dimacs_valid);

@@ -13,7 +13,7 @@ int main() {
     std::fprintf(stderr, "unexpected spectrum\n");
     return 1;
   }
-  if (concord::StatusWordSdp(concord::Status::kSolved) != "optimal") return 1;
+  if (concord::StatusName(concord::Status::kSolved) != "kSolved") return 1;
   std::printf("concord consumer: ring spectrum ok, lambda_max = %.3f\n", ev[5].real());
   return 0;
 }

@@ -36,22 +36,22 @@ std::filesystem::path OutDir(const std::string& name) {
   return dir;
 }
 
-// agent (1-based) -> trigger instants, from events.csv ("agent,t").
+// agent (1-based) -> trigger instants, from events.csv ("t_s,agent").
 std::map<int, std::vector<double>> ReadEvents(const std::filesystem::path& path) {
   std::ifstream in(path);
   EXPECT_TRUE(in.good()) << path;
   std::map<int, std::vector<double>> events;
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "agent,t");
+  EXPECT_EQ(line, "t_s,agent");
   while (std::getline(in, line)) {
     std::istringstream row(line);
-    int agent = 0;
+    double agent = 0;
     char comma = 0;
     double t = 0;
-    row >> agent >> comma >> t;
+    row >> t >> comma >> agent;
     EXPECT_TRUE(row && comma == ',') << line;
-    events[agent].push_back(t);
+    events[static_cast<int>(agent)].push_back(t);
   }
   return events;
 }

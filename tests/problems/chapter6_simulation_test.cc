@@ -1,4 +1,4 @@
-// The Chapter 6 scenario runner (problems/src/chapter6_simulation.cc): the
+// The Chapter 6 scenario runner (problems/src/chapter6_scenario.cc): the
 // Section 6.4 scenario (two robots, two static obstacles) and a circle swap
 // of N = 100 robots. Safety over the whole run — min_barrier ≥ 0 and
 // min_clearance ≥ 0, sampled at every control step and at the integrator's

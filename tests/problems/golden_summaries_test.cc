@@ -7,10 +7,12 @@
 //
 // Keys the refactoring renamed are mapped (kRenamed); a recorded key that
 // disappeared fails the test unless it is listed in kRemoved with the reason.
-// New keys are allowed (the shared header adds some).
+// New keys are allowed (the shared header adds some). The shared header
+// itself is checked on every case.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -113,6 +115,31 @@ void Compare(const std::string& name, const std::string& path, const json& want,
   EXPECT_EQ(want, got) << where;
 }
 
+// The shared summary header (docs/results_format.md), on every shipped scenario.
+void ExpectSharedHeader(const std::string& name, const std::string& file, const json& s) {
+  static const std::vector<std::string> kWords = {"completed",          "constraint_violated", "non_finite",
+                                                  "integration_failed", "controller_failed",   "iteration_limit",
+                                                  "no_certified_design"};
+  for (const char* key : {"scenario", "chapter", "controller_kind", "status", "completed", "finite", "horizon_s",
+                          "t_reached_s", "wall_time_s", "failure"})
+    ASSERT_TRUE(s.contains(key)) << name << ": header key " << key;
+  EXPECT_EQ(s["scenario"].get<std::string>() + ".yaml", file) << name;
+  EXPECT_TRUE(s["chapter"].is_number_integer()) << name;
+  EXPECT_NE(std::find(kWords.begin(), kWords.end(), s["status"].get<std::string>()), kWords.end()) << s["status"];
+  const bool completed = s["completed"].get<bool>();
+  EXPECT_EQ(completed, s["status"] == "completed") << name;
+  EXPECT_TRUE(!s["finite"].get<bool>() || completed) << name;
+  EXPECT_EQ(s["failure"].is_null(), completed) << name;
+  EXPECT_LE(s["t_reached_s"].get<double>(), s["horizon_s"].get<double>()) << name;
+  if (completed) {
+    EXPECT_EQ(s["t_reached_s"], s["horizon_s"]) << name;
+  }
+  if (!completed) {
+    for (const char* key : {"status", "time_s", "agent", "reason"}) EXPECT_TRUE(s["failure"].contains(key)) << key;
+    EXPECT_EQ(s["failure"]["status"], s["status"]) << name;
+  }
+}
+
 class GoldenSummary : public ::testing::TestWithParam<int> {};
 
 TEST_P(GoldenSummary, SameNumbersAsRecorded) {
@@ -128,6 +155,7 @@ TEST_P(GoldenSummary, SameNumbersAsRecorded) {
   ASSERT_EQ(run.exit_code, c.at("exit_code").get<int>()) << name << ": " << run.err;
   const json got = json::parse(run.out);
   Compare(name, "", c.at("summary"), got);
+  ExpectSharedHeader(name, c.at("file").get<std::string>(), got);
 }
 
 std::string CaseName(const ::testing::TestParamInfo<int>& info) {

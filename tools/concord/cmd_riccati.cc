@@ -15,7 +15,9 @@
 #include "command.h"
 #include "concord/design/riccati.h"
 #include "concord/models/status.h"
+#include "concord/problems/command_line_contract.h"
 #include "concord/problems/input_error.h"
+#include "concord/problems/problem.h"
 
 namespace concord::tool {
 namespace {
@@ -67,8 +69,6 @@ nlohmann::json MatrixJson(const Eigen::MatrixXd& M) {
 }
 
 // A double for JSON: non-finite values become null.
-nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
 int Run(const RiccatiArgs& args, const CommonOptions& common) {
   std::ifstream in(args.file);
   if (!in) throw InputError("cannot open '" + args.file + "'");
@@ -98,18 +98,18 @@ int Run(const RiccatiArgs& args, const CommonOptions& common) {
                                            : design::SolveContinuousAlgebraicRiccati(A, B, Q, R, S, E);
   if (common.json) {
     nlohmann::json out;
-    out["status"] = std::string(StatusWordRiccati(r.status));
+    out["status"] = std::string(problems::StatusWordRiccati(r.status));
     out["kind"] = discrete ? "dare" : "care";
     out["X"] = r.X.size() ? MatrixJson(r.X) : nlohmann::json(nullptr);
     out["K"] = r.K.size() ? MatrixJson(r.K) : nlohmann::json(nullptr);
-    out["rel_residual"] = Number(r.rel_residual);
+    out["rel_residual"] = problems::FiniteOrNull(r.rel_residual);
     out["rel_residual_precision"] = r.extended_precision_residual ? "long double" : "double";
-    out["backward_error"] = Number(r.backward_error);
-    out["accuracy_estimate"] = Number(r.accuracy_estimate);
+    out["backward_error"] = problems::FiniteOrNull(r.backward_error);
+    out["accuracy_estimate"] = problems::FiniteOrNull(r.accuracy_estimate);
     if (discrete)
-      out["closed_loop_spectral_radius"] = Number(r.closed_loop_spectral_radius);
+      out["closed_loop_spectral_radius"] = problems::FiniteOrNull(r.closed_loop_spectral_radius);
     else
-      out["closed_loop_spectral_abscissa"] = Number(r.closed_loop_spectral_abscissa);
+      out["closed_loop_spectral_abscissa"] = problems::FiniteOrNull(r.closed_loop_spectral_abscissa);
     out["solve_time_s"] = r.solve_time_s;
     out["newton_iterations"] = r.newton_iterations;
     out["method"] = r.method;
@@ -119,7 +119,7 @@ int Run(const RiccatiArgs& args, const CommonOptions& common) {
     std::cout << r.Summary() << '\n';
     if (r.X.size()) std::cout << "X =\n" << r.X << '\n';
   }
-  return ExitCodeFor(r.status);
+  return problems::ExitCodeFor(r.status);
 }
 
 const bool kRegistered =

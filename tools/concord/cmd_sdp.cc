@@ -9,6 +9,8 @@
 #include "concord/design/sdp_solver.h"
 #include "concord/design/sdpa_format.h"
 #include "concord/models/status.h"
+#include "concord/problems/command_line_contract.h"
+#include "concord/problems/problem.h"
 
 namespace concord::tool {
 namespace {
@@ -16,8 +18,6 @@ namespace {
 struct SdpArgs {
   std::string file;
 };
-
-nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 const bool kRegistered = RegisterCommand(
     {"sdp", 40, [](CLI::App& app, CommonOptions& common) {
@@ -31,12 +31,12 @@ const bool kRegistered = RegisterCommand(
            throw std::invalid_argument("--set is not supported by `concord sdp` (no problem file)");
          const design::SdpProblem problem = design::ReadSdpaFile(args->file);  // std::invalid_argument → exit 2
          const design::SdpResult r = design::SolveSdp(problem);
-         const int code = ExitCodeFor(r.status);
+         const int code = problems::ExitCodeFor(r.status);
          if (common.json) {
            nlohmann::json j;
-           j["status"] = std::string(StatusWordSdp(r.status));
-           j["objective"] = NumberOrNull(r.primal_objective);
-           j["dual_objective"] = NumberOrNull(r.dual_objective);
+           j["status"] = std::string(problems::StatusWordSdp(r.status));
+           j["objective"] = problems::FiniteOrNull(r.primal_objective);
+           j["dual_objective"] = problems::FiniteOrNull(r.dual_objective);
            std::vector<double> x(r.y.data(), r.y.data() + r.y.size());
            j["x"] = x;
            if (r.dimacs_valid) {
@@ -68,7 +68,7 @@ const bool kRegistered = RegisterCommand(
            }
            std::cout << j.dump() << '\n';
          } else {
-           std::cout << StatusWordSdp(r.status) << '\n' << r.Summary() << '\n';
+           std::cout << problems::StatusWordSdp(r.status) << '\n' << r.Summary() << '\n';
          }
          return code;
        });

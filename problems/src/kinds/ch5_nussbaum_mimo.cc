@@ -59,7 +59,7 @@ const bool kRegistered = [] {
       .Number("x2_tolerance",
               "rosenbrock4 only: absolute and relative tolerance of the entries x_{i,2}, which the step-2 loop "
               "(gain |N(ζ_{i,2})| v_{i,2}) slaves to α_{i,1} at rates ≥ 4e4 s⁻¹ once ζ has swept, so that their "
-              "local errors decay before they reach the outputs (problems/src/chapter5_simulator.cc). "
+              "local errors decay before they reach the outputs (problems/src/chapter5_scenario.cc). "
               "thesis_ch5_case2.yaml: 1e-3")
       .Positive()
       .DefaultDoc("`tolerance`");

@@ -135,6 +135,26 @@ const bool kRegistered = [] {
     k.input_dim = 2;
     RegisterModelKind(std::move(k));
   }
+  {
+    // The third-order example of the Chapter 3 runner (n = 3 for (3.1)).
+    ModelKind k;
+    k.name = "strict_feedback_3rd_example";
+    k.equation = "(3.1) with n = 3";
+    k.doc =
+        "ẋ1 = x2 + θ1 sin x1, ẋ2 = x3, ẋ3 = b u(ω) + θ2 sin x2 + d_amplitude·sin t; u from the hysteresis (3.2) "
+        "(the third-order example of the Chapter 3 runner)";
+    Schema& s = k.parameters;
+    s.Vector("theta", 2, "θ_i = (θ_1, θ_2), unknown to the controller").Required();
+    s.Number("b", "control gain b_i (≠ 0, sign known)").Required();
+    s.Number("d_amplitude", "d_i(t) = d_amplitude·sin t").Default(0.0);
+    s.Number("hysteresis_a", "a_i of (3.2)").Positive().Required();
+    s.Number("hysteresis_c", "c_i of (3.2)").Positive().Required();
+    s.Number("hysteresis_H", "H_i of (3.2)").Required();
+    s.Number("hysteresis_u0", "hysteresis output u_i(0)").Default(0.0);
+    k.state_dim = 3;
+    k.input_dim = 1;
+    RegisterModelKind(std::move(k));
+  }
   return true;
 }();
 

@@ -94,7 +94,9 @@ struct ClosedLoopIntegrationResult {
   long events = 0;                   // fired by ApplyEvents
   double max_event_bracket_s = 0.0;  // widest final bracket of a located event
   long unconverged_event_locations = 0;
-  Eigen::VectorXd final_state;  // x at t_reached (the last finite state when it stopped early)
+  // x(final_time): x(horizon) when completed, else the integrator's last accepted (finite) state.
+  double final_time = 0.0;
+  Eigen::VectorXd final_state;
 };
 
 // Integrates `system` from x0 at t = 0. Throws std::invalid_argument for

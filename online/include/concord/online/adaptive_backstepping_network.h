@@ -30,6 +30,7 @@
 
 #include "concord/models/adaptive_integrator.h"
 #include "concord/models/backlash_hysteresis.h"
+#include "concord/models/closed_loop_integration.h"
 #include "concord/models/continuous_agent.h"
 #include "concord/models/graph.h"
 #include "concord/models/status.h"
@@ -117,6 +118,21 @@ struct AdaptiveBacksteppingNetworkResult {
 
   std::string Summary() const;
 };
+
+class AdaptiveBacksteppingClosedLoop;
+
+// The closed-loop integrator's options for these network options (Dormand–
+// Prince with dense output, events located to event_time_tolerance_s,
+// samples every record_period_s). Throws std::invalid_argument for invalid
+// options.
+models::ClosedLoopIntegrationOptions NetworkIntegrationOptions(const AdaptiveBacksteppingNetworkOptions& options,
+                                                               int num_agents);
+// The result of an integration of `net` (adaptive_backstepping_closed_loop.h):
+// traces, events, disagreement, finiteness.
+AdaptiveBacksteppingNetworkResult CollectNetworkResult(const AdaptiveBacksteppingClosedLoop& net,
+                                                       const models::ClosedLoopIntegrationResult& run,
+                                                       const std::vector<BacksteppingAgentSetup>& agents,
+                                                       const AdaptiveBacksteppingNetworkOptions& options);
 
 // Runs the closed loop on `graph` (a_ij > 0: i receives x_j). Throws
 // std::invalid_argument when sizes disagree, options fail Validate(), or a

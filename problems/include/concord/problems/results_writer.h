@@ -21,6 +21,9 @@ struct TimeSeriesTable {
   void AddRow(std::vector<double> row);
   // Column by name (throws std::out_of_range).
   std::vector<double> Column(const std::string& name) const;
+  // A table from named columns of equal length (throws std::invalid_argument
+  // when the lengths differ).
+  static TimeSeriesTable FromColumns(std::vector<std::string> names, const std::vector<std::vector<double>>& columns);
   // Every k-th row (k ≥ 1) and always the last one.
   TimeSeriesTable Thinned(int every) const;
 };

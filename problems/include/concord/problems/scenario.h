@@ -110,7 +110,8 @@ struct ScenarioKind {
   std::function<std::unique_ptr<Scenario>()> make;
   // One line from the summary (printed by `concord simulate`, shown in the report).
   std::function<std::string(const nlohmann::json& summary)> text;
-  // Exit status 0 of `concord simulate` (default: the horizon was reached).
+  // Exit status 0 of `concord simulate` (default: the horizon was reached
+  // with every signal finite).
   std::function<bool(const nlohmann::json& summary)> definite;
   // A definite finding for the report (default: `definite`).
   std::function<bool(const nlohmann::json& summary)> report_finding;
