@@ -63,7 +63,7 @@ nlohmann::json Simulate(const Problem& p, const std::string& tag) {
   return out.summary;
 }
 
-TEST(Chapter6Simulation, ThesisScenarioIsSafeAndArrives) {
+TEST(Chapter6Scenario, ThesisScenarioIsSafeAndArrives) {
   for (const char* qp : {"distributed", "centralized"}) {
     const Problem p = LoadProblemString(ThesisScenario(), {std::string("controller.qp=") + qp});
     const nlohmann::json s = Simulate(p, std::string("thesis_") + qp);
@@ -82,7 +82,7 @@ TEST(Chapter6Simulation, ThesisScenarioIsSafeAndArrives) {
 
 // The shipped scenario problems/data/thesis_ch6.yaml (its obstacles, set-point
 // and offsets are the problems issue's choices), both QP forms.
-TEST(Chapter6Simulation, ShippedThesisScenario) {
+TEST(Chapter6Scenario, ShippedThesisScenario) {
   for (const char* qp : {"distributed", "centralized"}) {
     const Problem p = LoadProblemFile(concord::testing::SourcePath("problems/data/thesis_ch6.yaml"),
                                       {std::string("controller.qp=") + qp});
@@ -94,7 +94,7 @@ TEST(Chapter6Simulation, ShippedThesisScenario) {
   }
 }
 
-TEST(Chapter6Simulation, UnsafeStartIsBadInput) {
+TEST(Chapter6Scenario, UnsafeStartIsBadInput) {
   std::string y = ThesisScenario();
   const std::string from = "  - x0: [-0.40, 1.64, 0, 0]";
   y.replace(y.find(from), from.size(), "  - x0: [0.55, 0.95, 0, 0]");
@@ -107,7 +107,7 @@ TEST(Chapter6Simulation, UnsafeStartIsBadInput) {
   EXPECT_THROW((*sim)(r), InputError);
 }
 
-TEST(Chapter6Simulation, ShortSensingRadiusIsBadInputUnlessAllowed) {
+TEST(Chapter6Scenario, ShortSensingRadiusIsBadInputUnlessAllowed) {
   const Problem p = LoadProblemString(ThesisScenario("  sensing_radius: 1.0\n"));
   const Simulator* sim = FindSimulator("lqr_zbf_qp");
   ASSERT_NE(sim, nullptr);
@@ -124,7 +124,7 @@ TEST(Chapter6Simulation, ShortSensingRadiusIsBadInputUnlessAllowed) {
 // every control step and sub-step. Safety is what the barrier guarantees
 // whenever the QP is solved; the steps where the sparse solver stopped at its
 // iteration limit apply the per-agent inputs and are counted, never hidden.
-TEST(Chapter6Simulation, CircleSwapOfHundredRobotsIsSafeWithTheCentralizedQp) {
+TEST(Chapter6Scenario, CircleSwapOfHundredRobotsIsSafeWithTheCentralizedQp) {
   const Problem p = LoadProblemFile(concord::testing::SourcePath("problems/data/ch6_swap_n100.yaml"),
                                     {"controller.qp=centralized", "time.horizon_s=60"});
   const nlohmann::json s = Simulate(p, "swap100_centralized");
@@ -146,7 +146,7 @@ TEST(Chapter6Simulation, CircleSwapOfHundredRobotsIsSafeWithTheCentralizedQp) {
 // fallback and the run is not safe: min_clearance < 0 is asserted too, so the
 // test shows what the repair changes (measured: −0.08 m, 2595 steps with an
 // infeasible QP, before the repair existed).
-TEST(Chapter6Simulation, CircleSwapOfHundredRobotsIsSafeWithTheDistributedQp) {
+TEST(Chapter6Scenario, CircleSwapOfHundredRobotsIsSafeWithTheDistributedQp) {
   const Problem p =
       LoadProblemFile(concord::testing::SourcePath("problems/data/ch6_swap_n100.yaml"), {"controller.qp=distributed"});
   const nlohmann::json s = Simulate(p, "swap100_distributed");
@@ -169,7 +169,7 @@ TEST(Chapter6Simulation, CircleSwapOfHundredRobotsIsSafeWithTheDistributedQp) {
 // `concord simulate` on the shipped thesis scenario through the CLI: exit 0,
 // --json prints the summary with the keys issue 6 lists, and the files are
 // written.
-TEST(Chapter6Simulation, CliSimulateThesisScenario) {
+TEST(Chapter6Scenario, CliSimulateThesisScenario) {
   const std::filesystem::path out = std::filesystem::temp_directory_path() / "concord_ch6_cli";
   std::filesystem::remove_all(out);
   const auto r =
