@@ -9,33 +9,25 @@
 
 namespace concord::online {
 
-StrictFeedbackPlant::StrictFeedbackPlant(std::shared_ptr<const BacksteppingRegressor> regressor, Eigen::VectorXd theta,
-                                         double b, Disturbance disturbance)
-    : models::ContinuousAgent(regressor ? regressor->order() : 1, 1),
-      regressor_(std::move(regressor)),
-      theta_(std::move(theta)),
-      b_(b),
-      disturbance_(std::move(disturbance)) {
-  if (regressor_ == nullptr) throw std::invalid_argument("StrictFeedbackPlant: expects a regressor");
-  if (theta_.size() != regressor_->parameter_count()) {
-    throw std::invalid_argument("StrictFeedbackPlant: expects theta of size " +
-                                std::to_string(regressor_->parameter_count()) + ", got " +
-                                std::to_string(theta_.size()));
-  }
-  if (!(std::isfinite(b_) && b_ != 0.0)) throw std::invalid_argument("StrictFeedbackPlant: expects b finite and != 0");
+static_assert(kBacksteppingMaxParameters <= models::StrictFeedbackPlant::kMaxParameters,
+              "a Chapter 3 regressor must fit the plant model's parameter buffer");
+
+models::StrictFeedbackPlant::Regressor PlantRegressor(std::shared_ptr<const BacksteppingRegressor> regressor) {
+  if (regressor == nullptr) throw std::invalid_argument("PlantRegressor: expects a regressor");
+  return [r = std::move(regressor)](int q, const double* x, double* phi) { r->Evaluate(q, x, phi); };
 }
 
-void StrictFeedbackPlant::DoDerivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
-                                       const Eigen::Ref<const Eigen::VectorXd>& u,
-                                       Eigen::Ref<Eigen::VectorXd> xdot) const {
-  const int n = regressor_->order();
-  double phi[kBacksteppingMaxParameters];
-  for (int q = 1; q <= n; ++q) {
-    regressor_->Evaluate(q, x.data(), phi);
-    double s = 0.0;
-    for (int r = 0; r < theta_.size(); ++r) s += phi[r] * theta_[r];
-    xdot[q - 1] = (q < n ? x[q] : b_ * u[0] + (disturbance_ ? disturbance_(t, x) : 0.0)) + s;  // (3.1)
+std::shared_ptr<const models::StrictFeedbackPlant> MakeStrictFeedbackPlant(
+    std::shared_ptr<const BacksteppingRegressor> regressor, Eigen::VectorXd theta, double b,
+    models::StrictFeedbackPlant::Disturbance disturbance) {
+  if (regressor == nullptr) throw std::invalid_argument("MakeStrictFeedbackPlant: expects a regressor");
+  if (theta.size() != regressor->parameter_count()) {
+    throw std::invalid_argument("MakeStrictFeedbackPlant: expects theta of size " +
+                                std::to_string(regressor->parameter_count()) + ", got " + std::to_string(theta.size()));
   }
+  const int order = regressor->order();
+  return std::make_shared<const models::StrictFeedbackPlant>(order, PlantRegressor(std::move(regressor)),
+                                                             std::move(theta), b, std::move(disturbance));
 }
 
 Status AdaptiveBacksteppingNetworkOptions::Validate(std::string* why) const {

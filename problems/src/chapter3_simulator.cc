@@ -138,7 +138,7 @@ Ch3Setup Build(const Problem& p) {
       const double b = a["b"].get<double>();
       const double amp = Num(a, "d_amplitude", 0.0);
       ag.regressor = ThirdOrderRegressor();
-      ag.plant = std::make_shared<online::StrictFeedbackPlant>(
+      ag.plant = online::MakeStrictFeedbackPlant(
           ag.regressor, theta, b,
           [amp](double t, const Eigen::Ref<const Eigen::VectorXd>&) { return amp * std::sin(t); });
       ag.controller.b_sign = b > 0 ? 1.0 : -1.0;

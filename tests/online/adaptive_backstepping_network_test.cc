@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "concord/models/robotic_manipulator.h"
 
@@ -257,15 +258,31 @@ std::shared_ptr<const BacksteppingRegressor> ThirdOrderRegressor() {
   });
 }
 
+TEST(AdaptiveBacksteppingNetwork, PlantFromTheControllersRegressor) {
+  // The plant model (models::StrictFeedbackPlant) evaluates the same φ the
+  // controller is given: ẋ = (x_2 + 0.4 sin x_1, x_3, 1.2 u − 0.6 sin x_2 + d).
+  const auto plant = MakeStrictFeedbackPlant(ThirdOrderRegressor(), Eigen::Vector2d(0.4, -0.6), 1.2,
+                                             [](double, const Eigen::Ref<const Eigen::VectorXd>&) { return 0.05; });
+  ASSERT_EQ(plant->order(), 3);
+  const Eigen::VectorXd xdot =
+      plant->Derivative(0.0, Eigen::Vector3d(0.3, -0.5, 0.7), Eigen::VectorXd::Constant(1, 2.0));
+  EXPECT_DOUBLE_EQ(xdot[0], -0.5 + 0.4 * std::sin(0.3));
+  EXPECT_DOUBLE_EQ(xdot[1], 0.7);
+  EXPECT_NEAR(xdot[2], 2.4 - 0.6 * std::sin(-0.5) + 0.05, 1e-15);
+  EXPECT_THROW(MakeStrictFeedbackPlant(ThirdOrderRegressor(), Eigen::Vector3d::Zero(), 1.0), std::invalid_argument);
+  EXPECT_THROW(MakeStrictFeedbackPlant(nullptr, Eigen::Vector2d::Zero(), 1.0), std::invalid_argument);
+  EXPECT_THROW(PlantRegressor(nullptr), std::invalid_argument);
+}
+
 TEST(AdaptiveBacksteppingNetwork, ThirdOrderNetworkReachesConsensus) {
   std::vector<BacksteppingAgentSetup> agents(3);
   const double x0[3][3] = {{0.6, 0.0, 0.0}, {-0.3, 0.2, 0.0}, {0.1, -0.2, 0.1}};
   for (int i = 0; i < 3; ++i) {
     auto& s = agents[i];
     s.regressor = ThirdOrderRegressor();
-    s.plant = std::make_shared<StrictFeedbackPlant>(
-        s.regressor, Eigen::Vector2d(0.4, -0.6) * (1 + 0.1 * i), 1.0 + 0.2 * i,
-        [](double t, const Eigen::Ref<const Eigen::VectorXd>&) { return 0.1 * std::sin(t); });
+    s.plant =
+        MakeStrictFeedbackPlant(s.regressor, Eigen::Vector2d(0.4, -0.6) * (1 + 0.1 * i), 1.0 + 0.2 * i,
+                                [](double t, const Eigen::Ref<const Eigen::VectorXd>&) { return 0.1 * std::sin(t); });
     s.hysteresis = {2.0, 1.0 + 0.1 * i, 0.5};
     s.x0 = Eigen::Vector3d(x0[i][0], x0[i][1], x0[i][2]);
     s.controller.order = 3;

@@ -33,28 +33,24 @@
 #include "concord/models/continuous_agent.h"
 #include "concord/models/graph.h"
 #include "concord/models/status.h"
+#include "concord/models/strict_feedback_plant.h"
 #include "concord/online/adaptive_backstepping_controller.h"
 
 namespace concord::online {
 
-// A plant in the form (3.1) built from a regressor: ẋ_q = x_{q+1} + φ_qᵀθ,
-// ẋ_n = b u + φ_nᵀθ + d(t, x) — for examples and tests of orders other than
-// the manipulator's (whose own model is models::RoboticManipulator).
-class StrictFeedbackPlant final : public models::ContinuousAgent {
- public:
-  using Disturbance = std::function<double(double t, const Eigen::Ref<const Eigen::VectorXd>& x)>;
-  // Throws std::invalid_argument when θ has the wrong size or b = 0.
-  StrictFeedbackPlant(std::shared_ptr<const BacksteppingRegressor> regressor, Eigen::VectorXd theta, double b,
-                      Disturbance disturbance = {});
+// The regressor's double evaluation as the plant model takes it
+// (models::StrictFeedbackPlant::Regressor); the callable keeps `regressor`
+// alive. Throws std::invalid_argument when `regressor` is null.
+models::StrictFeedbackPlant::Regressor PlantRegressor(std::shared_ptr<const BacksteppingRegressor> regressor);
 
- private:
-  void DoDerivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
-                    Eigen::Ref<Eigen::VectorXd> xdot) const override;
-  std::shared_ptr<const BacksteppingRegressor> regressor_;
-  Eigen::VectorXd theta_;
-  double b_;
-  Disturbance disturbance_;
-};
+// The plant (3.1) ẋ_q = x_{q+1} + φ_qᵀθ, ẋ_n = b u + φ_nᵀθ + d(t, x) with the
+// same φ the controller is given (models/strict_feedback_plant.h), for
+// examples and tests of orders other than the manipulator's. Throws
+// std::invalid_argument when `regressor` is null, θ does not have
+// regressor->parameter_count() entries, or the plant refuses its data.
+std::shared_ptr<const models::StrictFeedbackPlant> MakeStrictFeedbackPlant(
+    std::shared_ptr<const BacksteppingRegressor> regressor, Eigen::VectorXd theta, double b,
+    models::StrictFeedbackPlant::Disturbance disturbance = {});
 
 struct BacksteppingAgentSetup {
   std::shared_ptr<const models::ContinuousAgent> plant;    // ẋ = f(t, x, u), u the actuator output
