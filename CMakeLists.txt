@@ -93,11 +93,16 @@ target_link_libraries(concord PRIVATE concord::problems concord::design concord:
                       nlohmann_json::nlohmann_json concord_yaml_cpp concord_warnings)
 
 # ---- examples ------------------------------------------------------------
+# Programs as an embedding user writes them (README.md, "Embedding a
+# controller"): each links the online library (which brings the gains reader)
+# and the models of its plant, nothing else, runs its own loop and checks its
+# outcome in its exit status. ctest runs each from the source tree, where it
+# finds its committed gains file (examples/data/).
 file(GLOB concord_example_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/examples/*.cc")
 foreach(src IN LISTS concord_example_srcs)
   get_filename_component(stem ${src} NAME_WE)
   add_executable(example_${stem} ${src})
-  target_link_libraries(example_${stem} PRIVATE concord::problems concord::online concord::design concord_warnings)
+  target_link_libraries(example_${stem} PRIVATE concord::online concord::models concord_warnings)
 endforeach()
 
 # ---- tests ---------------------------------------------------------------
@@ -144,6 +149,12 @@ if(CONCORD_BUILD_TESTS)
       add_dependencies(${tgt} concord)  # these suites run the command-line tool
     endif()
     gtest_discover_tests(${tgt} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endforeach()
+
+  foreach(src IN LISTS concord_example_srcs)
+    get_filename_component(stem ${src} NAME_WE)
+    add_test(NAME examples.${stem} COMMAND example_${stem} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(examples.${stem} PROPERTIES TIMEOUT 120)
   endforeach()
 
   # tests/install: install into a scratch prefix, then build and run a consumer project.
