@@ -9,8 +9,8 @@
 //   example_chapter4_rbfnn
 //
 // Exits 1 unless the run completes with the constraint held (margin > 0 at
-// every sample: Theorem 4.1's guarantee, so the bound is 0) and the tracking
-// error RMS over the last 6 s is below 0.02. Reference for the latter, an
+// every sample, which the Section 4.3 design guarantees: the bound is 0) and
+// the tracking error RMS over the last 6 s is below 0.02. Reference, an
 // independent run of the shipped scenario: `concord simulate
 // problems/data/thesis_ch4_compliant.yaml` gives tracking_rms_last_20pct 0.0139
 // and min_constraint_margin 1.4935 over the same 30 s.
