@@ -164,6 +164,7 @@ if(CONCORD_BUILD_TESTS)
              -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/tests/install
              -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
              -DCONFIG=$<CONFIG>
+             -DDATADIR=${CMAKE_INSTALL_DATADIR}
              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/RunInstallTest.cmake)
   set_tests_properties(install.consumer_project PROPERTIES TIMEOUT 900)
 endif()
@@ -195,6 +196,8 @@ endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/problems/data)
   install(DIRECTORY problems/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/concord/problems)
 endif()
+# The examples (sources and their gains files): tests/install builds one from here.
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/concord/examples)
 install(EXPORT concordTargets NAMESPACE concord:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concord)
 configure_package_config_file(cmake/concordConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/concordConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/concord)
