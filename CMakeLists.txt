@@ -154,7 +154,7 @@ if(CONCORD_BUILD_TESTS)
   foreach(src IN LISTS concord_example_srcs)
     get_filename_component(stem ${src} NAME_WE)
     add_test(NAME examples.${stem} COMMAND example_${stem} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-    set_tests_properties(examples.${stem} PROPERTIES TIMEOUT 120)
+    set_tests_properties(examples.${stem} PROPERTIES TIMEOUT 600)  # as the suites: sanitizer builds are slow
   endforeach()
 
   # tests/install: install into a scratch prefix, then build and run a consumer project.
