@@ -132,7 +132,7 @@ Ch3Setup Build(const Problem& p) {
       const double b = a["b"].get<double>();
       const double amp = a.at("d_amplitude").get<double>();
       ag.regressor = ThirdOrderRegressor();
-      ag.plant = std::make_shared<online::StrictFeedbackPlant>(
+      ag.plant = online::MakeStrictFeedbackPlant(
           ag.regressor, theta, b,
           [amp](double t, const Eigen::Ref<const Eigen::VectorXd>&) { return amp * std::sin(t); });
       ag.controller.b_sign = b > 0 ? 1.0 : -1.0;
