@@ -327,21 +327,36 @@ json ParseRoot(std::string_view text) {
   }
 }
 
-IsmcGains ReadIsmc(const json& root, const IsmcExpectation& expect) {
-  const bool allow_unknown = ReadHeader(root, kIsmcKind);
-  Object top(root, "", allow_unknown);
+// The fields every gains file has, with the caller's sizes checked.
+struct Common {
+  Provenance provenance;
+  int num_agents = 0, n = 0, m = 0, p = 0;
+};
+Common ReadCommon(Object& top, int expect_agents, int expect_n, int expect_m, bool with_disturbance) {
   top.At("schema");
   top.At("schema_version");
   top.At("controller_kind");
-  IsmcGains g;
-  g.provenance = ReadProvenance(top.Child("provenance"));
+  Common c;
+  c.provenance = ReadProvenance(top.Child("provenance"));
   Object prob = top.Child("problem");
-  g.num_agents = prob.Count("num_agents");
-  const int n = prob.Count("state_dim"), m = prob.Count("input_dim"), p = prob.Count("disturbance_dim");
+  c.num_agents = prob.Count("num_agents");
+  c.n = prob.Count("state_dim");
+  c.m = prob.Count("input_dim");
+  if (with_disturbance) c.p = prob.Count("disturbance_dim");
   prob.Finish();
-  ExpectCount(expect.num_agents, g.num_agents, "/problem/num_agents", "num_agents");
-  ExpectCount(expect.state_dim, n, "/problem/state_dim", "state_dim");
-  ExpectCount(expect.input_dim, m, "/problem/input_dim", "input_dim");
+  ExpectCount(expect_agents, c.num_agents, "/problem/num_agents", "num_agents");
+  ExpectCount(expect_n, c.n, "/problem/state_dim", "state_dim");
+  ExpectCount(expect_m, c.m, "/problem/input_dim", "input_dim");
+  return c;
+}
+
+IsmcGains ReadIsmc(const json& root, const IsmcExpectation& expect) {
+  Object top(root, "", ReadHeader(root, kIsmcKind));
+  const Common common = ReadCommon(top, expect.num_agents, expect.state_dim, expect.input_dim, true);
+  const int n = common.n, m = common.m, p = common.p;
+  IsmcGains g;
+  g.provenance = common.provenance;
+  g.num_agents = common.num_agents;
 
   Object gains = top.Child("gains");
   g.K = gains.Matrix("K", m, n, "m×n");
@@ -425,18 +440,11 @@ IsmcGains ReadIsmc(const json& root, const IsmcExpectation& expect) {
 LqrConsensusGains ReadLqr(const json& root, const LqrConsensusExpectation& expect) {
   const bool allow_unknown = ReadHeader(root, kLqrConsensusKind);
   Object top(root, "", allow_unknown);
-  top.At("schema");
-  top.At("schema_version");
-  top.At("controller_kind");
+  const Common common = ReadCommon(top, expect.num_agents, expect.state_dim, expect.input_dim, false);
+  const int n = common.n, m = common.m;
   LqrConsensusGains g;
-  g.provenance = ReadProvenance(top.Child("provenance"));
-  Object prob = top.Child("problem");
-  g.num_agents = prob.Count("num_agents");
-  const int n = prob.Count("state_dim"), m = prob.Count("input_dim");
-  prob.Finish();
-  ExpectCount(expect.num_agents, g.num_agents, "/problem/num_agents", "num_agents");
-  ExpectCount(expect.state_dim, n, "/problem/state_dim", "state_dim");
-  ExpectCount(expect.input_dim, m, "/problem/input_dim", "input_dim");
+  g.provenance = common.provenance;
+  g.num_agents = common.num_agents;
 
   Object gains = top.Child("gains");
   g.K = gains.Matrix("K", m, n, "m×n");

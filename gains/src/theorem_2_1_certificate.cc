@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace concord::gains {
@@ -25,6 +26,28 @@ double MinEig(const Eigen::MatrixXd& S) {
   if (S.size() == 0 || !S.allFinite()) return std::numeric_limits<double>::quiet_NaN();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(0.5 * (S + S.transpose()), Eigen::EigenvaluesOnly);
   return es.eigenvalues()(0);
+}
+
+// The certificate from the blocks that must be positive definite: λ_min of
+// each, passed when every one is > 0 and γ² is finite.
+LmiCertificate FromBlocks(const std::vector<std::pair<std::string, Eigen::MatrixXd>>& blocks, double gamma2) {
+  LmiCertificate c;
+  c.passed = std::isfinite(gamma2);
+  c.worst = std::numeric_limits<double>::infinity();
+  for (const auto& [name, block] : blocks) {
+    const double e = MinEig(block);
+    c.names.push_back(name);
+    c.min_eigenvalues.push_back(e);
+    if (!(e > 0.0)) c.passed = false;
+    c.worst = std::isnan(e) ? e : std::min(c.worst, e);
+  }
+  return c;
+}
+
+std::string LambdaName(const char* phi, double lambda) {
+  std::ostringstream name;
+  name << phi << "(lambda=" << lambda << ")";
+  return name.str();
 }
 
 }  // namespace
@@ -106,26 +129,15 @@ Eigen::MatrixXd AssembleLmi219(const Theorem21Data& data, const Lmi219Variables&
 }
 
 LmiCertificate CheckLmi219(const Theorem21Data& data, const Lmi219Variables& v) {
-  LmiCertificate c;
-  for (double lambda : data.lambdas) {
-    std::ostringstream name;
-    name << "-Phi(lambda=" << lambda << ")";
-    c.names.push_back(name.str());
-    c.min_eigenvalues.push_back(MinEig(-AssembleLmi219(data, v, lambda)));
-  }
-  const char* names[5] = {"Pt", "Qt", "Rt", "Zt", "Psit"};
-  const Eigen::MatrixXd* mats[5] = {&v.Pt, &v.Qt, &v.Rt, &v.Zt, &v.Psit};
-  for (int k = 0; k < (v.Psit.size() == 0 ? 4 : 5); ++k) {
-    c.names.push_back(names[k]);
-    c.min_eigenvalues.push_back(MinEig(*mats[k]));
-  }
-  c.passed = std::isfinite(v.gamma2);
-  c.worst = std::numeric_limits<double>::infinity();
-  for (double e : c.min_eigenvalues) {
-    if (!(e > 0.0)) c.passed = false;
-    c.worst = std::isnan(e) ? e : std::min(c.worst, e);
-  }
-  return c;
+  std::vector<std::pair<std::string, Eigen::MatrixXd>> blocks;
+  for (double lambda : data.lambdas) blocks.emplace_back(LambdaName("-Phi", lambda), -AssembleLmi219(data, v, lambda));
+  for (const auto& [name, X] : {std::pair<const char*, const Eigen::MatrixXd*>{"Pt", &v.Pt},
+                                {"Qt", &v.Qt},
+                                {"Rt", &v.Rt},
+                                {"Zt", &v.Zt},
+                                {"Psit", &v.Psit}})
+    if (X->size() != 0 || std::string(name) != "Psit") blocks.emplace_back(name, *X);
+  return FromBlocks(blocks, v.gamma2);
 }
 
 Eigen::MatrixXd AssembleAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
@@ -176,26 +188,16 @@ Eigen::MatrixXd AssembleAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<
 
 LmiCertificate CheckAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
                                 const AnalysisVariables& v) {
-  LmiCertificate c;
-  for (double lambda : data.lambdas) {
-    std::ostringstream name;
-    name << "-Phi_a(lambda=" << lambda << ")";
-    c.names.push_back(name.str());
-    c.min_eigenvalues.push_back(MinEig(-AssembleAnalysisLmi(data, K, v, lambda)));
-  }
-  const char* names[5] = {"P", "Q", "R", "Z", "Psi"};
-  const Eigen::MatrixXd* mats[5] = {&v.P, &v.Q, &v.R, &v.Z, &v.Psi};
-  for (int k = 0; k < (v.Psi.size() == 0 ? 4 : 5); ++k) {
-    c.names.push_back(names[k]);
-    c.min_eigenvalues.push_back(MinEig(*mats[k]));
-  }
-  c.passed = std::isfinite(v.gamma2);
-  c.worst = std::numeric_limits<double>::infinity();
-  for (double e : c.min_eigenvalues) {
-    if (!(e > 0.0)) c.passed = false;
-    c.worst = std::isnan(e) ? e : std::min(c.worst, e);
-  }
-  return c;
+  std::vector<std::pair<std::string, Eigen::MatrixXd>> blocks;
+  for (double lambda : data.lambdas)
+    blocks.emplace_back(LambdaName("-Phi_a", lambda), -AssembleAnalysisLmi(data, K, v, lambda));
+  for (const auto& [name, X] : {std::pair<const char*, const Eigen::MatrixXd*>{"P", &v.P},
+                                {"Q", &v.Q},
+                                {"R", &v.R},
+                                {"Z", &v.Z},
+                                {"Psi", &v.Psi}})
+    if (X->size() != 0 || std::string(name) != "Psi") blocks.emplace_back(name, *X);
+  return FromBlocks(blocks, v.gamma2);
 }
 
 }  // namespace concord::gains

@@ -27,6 +27,7 @@
 #include <cstdio>
 #include <set>
 #include <stdexcept>
+#include <type_traits>
 
 #include "concord/design/gains_writer.h"
 #include "concord/design/theorem_2_1.h"
@@ -233,19 +234,16 @@ DesignOutcome DesignIsmc(const DesignRequest& request) {
   // certified point of the condition it came from, with its variables.
   gains::IsmcGains g;
   bool have_gains = false;
-  const auto from_lmi = [&](const design::Lmi219Result& r, const design::Theorem21Data& d) {
-    g.condition = gains::Theorem21Condition::kLmi219;
-    g.lmi = r.variables;
-    g.K = r.K;
-    g.Psi = r.Psi;
-    g.gamma = r.gamma;
-    g.epsilon = d.epsilon;
-    g.solver_status = std::string(StatusWordSdp(r.sdp.status));
-    have_gains = r.certified();
-  };
-  const auto from_analysis = [&](const design::AnalysisResult& r, const design::Theorem21Data& d) {
-    g.condition = gains::Theorem21Condition::kAnalysis;
-    g.analysis = r.variables;
+  // The gains of a certified solve `r` of either condition at the data `d`.
+  const auto take = [&](const auto& r, const design::Theorem21Data& d) {
+    using R = std::decay_t<decltype(r)>;
+    if constexpr (std::is_same_v<R, design::Lmi219Result>) {
+      g.condition = gains::Theorem21Condition::kLmi219;
+      g.lmi = r.variables;
+    } else {
+      g.condition = gains::Theorem21Condition::kAnalysis;
+      g.analysis = r.variables;
+    }
     g.K = r.K;
     g.Psi = r.Psi;
     g.gamma = r.gamma;
@@ -255,17 +253,17 @@ DesignOutcome DesignIsmc(const DesignRequest& request) {
   };
   std::string reason = "certified at the file's epsilon and tau_max";
   if (lmi.certified() && (!search.certified() || lmi.gamma <= search.gamma)) {
-    from_lmi(lmi, data);
+    take(lmi, data);
   } else if (search.certified()) {
-    from_analysis(search.best, data);
+    take(search.best, data);
   } else if (eps_best.status == Status::kSolved) {
     // The certified design at epsilon_max, solved once more at that ε for its variables.
     design::Theorem21Data de = data;
     de.epsilon = eps_best.value;
     if (eps_best.condition == "lmi_2_19") {
-      from_lmi(design::SolveLmi219(de, lmi_options), de);
+      take(design::SolveLmi219(de, lmi_options), de);
     } else {
-      from_analysis(design::SolveAnalysisLmi(de, eps_best.K, lmi_options), de);
+      take(design::SolveAnalysisLmi(de, eps_best.K, lmi_options), de);
     }
     reason = "no certificate at the file's epsilon: the certified design at epsilon_max";
   }
