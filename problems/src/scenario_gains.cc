@@ -52,6 +52,14 @@ gains::LqrConsensusGains LoadLqrConsensusGains(const Problem& p, const std::stri
   return Accepted(gains::ReadLqrConsensusGainsFile(path, LqrConsensusExpectationFor(p)), path, true);
 }
 
+gains::IsmcGains ParseIsmcGainsText(const Problem& p, const std::string& text) {
+  return Accepted(gains::ParseIsmcGains(text, IsmcExpectationFor(p)), "<text>", true);
+}
+
+gains::LqrConsensusGains ParseLqrConsensusGainsText(const Problem& p, const std::string& text) {
+  return Accepted(gains::ParseLqrConsensusGains(text, LqrConsensusExpectationFor(p)), "<text>", true);
+}
+
 gains::IsmcGains IsmcGainsFromDesign(const Problem& p, const nlohmann::json& designed) {
   return Accepted(gains::ParseIsmcGains(designed.dump(), IsmcExpectationFor(p)), "design", false);
 }

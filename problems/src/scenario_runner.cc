@@ -122,7 +122,11 @@ ScenarioOutcome RunScenario(const ScenarioKind& kind, const ScenarioRequest& req
   gains::LqrConsensusGains lqr;
   nlohmann::json design_report = nullptr;
   if (UsesGains(kind, p)) {
-    if (!request.gains_path.empty()) {
+    if (!request.gains_text.empty()) {
+      if (kind.gains == OfflineGains::kIsmc) ismc = ParseIsmcGainsText(p, request.gains_text);
+      if (kind.gains == OfflineGains::kLqrConsensus) lqr = ParseLqrConsensusGainsText(p, request.gains_text);
+      inputs.gains_source = "text";
+    } else if (!request.gains_path.empty()) {
       if (kind.gains == OfflineGains::kIsmc) ismc = LoadIsmcGains(p, request.gains_path);
       if (kind.gains == OfflineGains::kLqrConsensus) lqr = LoadLqrConsensusGains(p, request.gains_path);
       inputs.gains_source = request.gains_path;
@@ -148,8 +152,6 @@ ScenarioOutcome RunScenario(const ScenarioKind& kind, const ScenarioRequest& req
     if (kind.gains == OfflineGains::kIsmc) inputs.ismc_gains = &ismc;
     if (kind.gains == OfflineGains::kLqrConsensus) inputs.lqr_consensus_gains = &lqr;
   }
-  if (request.recorder == nullptr) throw std::invalid_argument("RunScenario: no recorder");
-
   // 2. A fresh scenario.
   const std::unique_ptr<Scenario> scenario = kind.make();
   scenario->Configure(inputs);
@@ -239,7 +241,7 @@ bool RegisterScenario(ScenarioKind kind) {
            sec.links.push_back("simulation/index.html");
          } else {
            FolderRecorder recorder(ctx.scenario_dir / k->nominal_name, Title(p), p.output.at("figures").get<bool>());
-           ScenarioRequest req{&p, ctx.gains_path, &recorder, ctx.progress};
+           ScenarioRequest req{&p, ctx.gains_path, "", &recorder, ctx.progress};
            runs.push_back({k->nominal_name, k->nominal_caption, RunScenario(*k, req).summary});
            for (const std::string& f : recorder.files())
              (f.ends_with(".svg") ? sec.figures : sec.links).push_back(k->nominal_name + "/" + f);
@@ -248,7 +250,7 @@ bool RegisterScenario(ScenarioKind kind) {
            const Problem q = v.apply(p);
            FolderRecorder recorder(ctx.scenario_dir / v.name, Title(q) + " (" + v.caption + ")",
                                    q.output.at("figures").get<bool>());
-           ScenarioRequest req{&q, ctx.gains_path, &recorder, ctx.progress};
+           ScenarioRequest req{&q, ctx.gains_path, "", &recorder, ctx.progress};
            runs.push_back({v.name, v.caption, RunScenario(*k, req).summary});
            for (const std::string& f : recorder.files())
              (f.ends_with(".svg") ? sec.figures : sec.links).push_back(v.name + "/" + f);

@@ -9,10 +9,13 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "concord/problems/input_error.h"
 #include "concord/problems/problem_loader.h"
 #include "concord/problems/progress_reporter.h"
 #include "concord/problems/recorder.h"
@@ -120,6 +123,28 @@ TEST(ScenarioRunner, ReportSectionReusesTheSimulation) {
   EXPECT_EQ(sec.metrics.at("min_barrier"), simulated.at("min_barrier"));
   EXPECT_FALSE(std::filesystem::exists(dir / "nominal")) << "the nominal case ran a second time";
   EXPECT_NE(std::find(sec.links.begin(), sec.links.end(), "simulation/index.html"), sec.links.end());
+}
+
+// Gains from memory go through the same reader as a file: accepted when
+// certified, refused (InputError) when tampered.
+TEST(ScenarioRunner, GainsFromTextAreReadLikeAFile) {
+  const Problem p = Load("thesis_ch6", {"time.horizon_s=1"});
+  std::ifstream in(concord::testing::SourcePath("tests/gains/data/thesis_ch6_gains.json"));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ScenarioRequest r;
+  r.problem = &p;
+  r.gains_text = text;
+  MemoryRecorder m;
+  r.recorder = &m;
+  const ScenarioOutcome ok = RunScenario(*FindScenario(p.controller_kind), r);
+  EXPECT_EQ(ok.exit_code, 0);
+  EXPECT_EQ(ok.summary.at("gains_source"), "text");
+  nlohmann::json j = nlohmann::json::parse(text);
+  j["gains"]["c"] = 0.25;  // below c_min = 0.5
+  r.gains_text = j.dump();
+  MemoryRecorder m2;
+  r.recorder = &m2;
+  EXPECT_THROW(RunScenario(*FindScenario(p.controller_kind), r), InputError);
 }
 
 }  // namespace

@@ -21,6 +21,9 @@ gains::LqrConsensusExpectation LqrConsensusExpectationFor(const Problem& p);
 // Reads `path`; throws InputError("--gains PATH: FIELD: message") when refused.
 gains::IsmcGains LoadIsmcGains(const Problem& p, const std::string& path);
 gains::LqrConsensusGains LoadLqrConsensusGains(const Problem& p, const std::string& path);
+// The same checks on a gains file's text from memory (InputError, as a file).
+gains::IsmcGains ParseIsmcGainsText(const Problem& p, const std::string& text);
+gains::LqrConsensusGains ParseLqrConsensusGainsText(const Problem& p, const std::string& text);
 // The same checks on a design's in-process gains (DesignOutcome::gains);
 // throws std::runtime_error when refused (the design's own output is wrong).
 gains::IsmcGains IsmcGainsFromDesign(const Problem& p, const nlohmann::json& designed);

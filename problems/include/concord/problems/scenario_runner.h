@@ -2,8 +2,9 @@
 // The runner's part of the scenario skeleton (scenario.h): one run of a
 // registered scenario kind on a problem.
 //
-//  1. The offline gains, when the kind uses them: read from `gains_path`
-//     through the one gains reader (a refused file is InputError, exit 2), or
+//  1. The offline gains, when the kind uses them: read from `gains_path` (or
+//     `gains_text`) through the one gains reader (a refused file is
+//     InputError, exit 2), or
 //     designed in process exactly as `concord design` would (a design with
 //     no certified gains ends the run with status `no_certified_design`).
 //  2. A fresh Scenario from the kind, configured from the problem and gains.
@@ -32,7 +33,10 @@ class ProgressReporter;
 
 struct ScenarioRequest {
   const Problem* problem = nullptr;
-  std::string gains_path;                // "" = design in process (when the kind uses gains)
+  std::string gains_path;  // "" = design in process (when the kind uses gains)
+  // The gains file's contents instead of a path (read through the same
+  // reader, with the same checks); used when not empty.
+  std::string gains_text;
   Recorder* recorder = nullptr;          // required
   ProgressReporter* progress = nullptr;  // may be null
 };
