@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "concord/models/options_check.h"
+
 namespace concord::online {
 namespace {
 
@@ -27,6 +29,11 @@ Eigen::Vector2d BoxNormal(int side) {
   }
 }
 
+// The bounds lo ≤ u ≤ hi (componentwise, lo ≤ hi); the symmetric box |u_c| ≤ box_c is lo = −box, hi = box.
+struct Box {
+  Eigen::Vector2d lo, hi;
+};
+
 struct Point {
   Eigen::Vector2d x;
   int active[2];
@@ -40,15 +47,15 @@ inline double Rhs(std::span<const Eigen::Vector2d> a, std::span<const double> b,
 }
 
 // Box-projected nominal point and the box sides it rests on.
-void BoxPoint(const Eigen::Vector2d& u_nom, const Eigen::Vector2d& box, Point& out) {
+void BoxPoint(const Eigen::Vector2d& u_nom, const Box& box, Point& out) {
   out.num_active = 0;
   out.active[0] = out.active[1] = DenseQp2dResult::kNone;
   for (int c = 0; c < 2; ++c) {
-    if (u_nom[c] > box[c]) {
-      out.x[c] = box[c];
+    if (u_nom[c] > box.hi[c]) {
+      out.x[c] = box.hi[c];
       out.active[out.num_active++] = -1 - (2 * c);
-    } else if (u_nom[c] < -box[c]) {
-      out.x[c] = -box[c];
+    } else if (u_nom[c] < box.lo[c]) {
+      out.x[c] = box.lo[c];
       out.active[out.num_active++] = -1 - (2 * c + 1);
     } else {
       out.x[c] = u_nom[c];
@@ -64,8 +71,8 @@ void BoxPoint(const Eigen::Vector2d& u_nom, const Eigen::Vector2d& box, Point& o
 // Returns false when that interval is empty (beyond the tolerance).
 template <class Rows>
 bool SolveOnLine(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
-                 const Eigen::Vector2d& box, double shift, const DenseQp2dOptions& opt, int k, const Rows& rows,
-                 int count, Point& out) {
+                 const Box& box, double shift, const DenseQp2dOptions& opt, int k, const Rows& rows, int count,
+                 Point& out) {
   const Eigen::Vector2d& ak = a[k];
   const double nk2 = ak.squaredNorm();
   if (nk2 == 0.0) return false;  // 0 ≤ b_k < 0
@@ -77,13 +84,13 @@ bool SolveOnLine(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> 
   int lo_id = DenseQp2dResult::kNone, hi_id = DenseQp2dResult::kNone;
   for (int c = 0; c < 2; ++c) {
     if (std::abs(d[c]) <= opt.parallel_tolerance) {
-      const double excess = std::abs(p0[c]) - box[c];
-      if (excess > opt.empty_interval_tolerance * (1.0 + box[c])) return false;
+      const double excess = std::max(p0[c] - box.hi[c], box.lo[c] - p0[c]);
+      if (excess > opt.empty_interval_tolerance * (1.0 + std::max(box.hi[c], -box.lo[c]))) return false;
       continue;
     }
     const double inv = 1.0 / d[c];
-    const double t_plus = (box[c] - p0[c]) * inv;    // side +c
-    const double t_minus = (-box[c] - p0[c]) * inv;  // side −c
+    const double t_plus = (box.hi[c] - p0[c]) * inv;   // side +c
+    const double t_minus = (box.lo[c] - p0[c]) * inv;  // side −c
     if (d[c] > 0.0) {
       if (t_plus < hi) hi = t_plus, hi_id = -1 - 2 * c;
       if (t_minus > lo) lo = t_minus, lo_id = -1 - (2 * c + 1);
@@ -131,7 +138,7 @@ bool SolveOnLine(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> 
     out.num_active = 2;
   }
   // The box is kept exactly: the clamp only removes rounding of p0 + t·d.
-  out.x = (p0 + t * d).cwiseMax(-box).cwiseMin(box);
+  out.x = (p0 + t * d).cwiseMax(box.lo).cwiseMin(box.hi);
   return true;
 }
 
@@ -139,7 +146,7 @@ bool SolveOnLine(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> 
 // moves the optimum onto its line with rows 0 … k−1 as constraints. Used when
 // the working set below would outgrow its stack array.
 bool ProjectInOrder(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
-                    const Eigen::Vector2d& box, double shift, const DenseQp2dOptions& opt, Point& out) {
+                    const Box& box, double shift, const DenseQp2dOptions& opt, Point& out) {
   BoxPoint(u_nom, box, out);
   const int m = static_cast<int>(a.size());
   for (int k = 0; k < m; ++k) {
@@ -167,7 +174,7 @@ enum class Outcome { kOptimal, kEmpty, kInvalid };
 // With `validate`, the first pass also detects non-finite data and zero
 // normals with b_k < 0 (Outcome::kInvalid).
 Outcome Project(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
-                const Eigen::Vector2d& box, double shift, const DenseQp2dOptions& opt, bool validate, Point& out,
+                const Box& box, double shift, const DenseQp2dOptions& opt, bool validate, Point& out,
                 double& max_violation) {
   BoxPoint(u_nom, box, out);
   const int m = static_cast<int>(a.size());
@@ -223,7 +230,7 @@ Eigen::Vector2d Normal(std::span<const Eigen::Vector2d> a, int id) { return id >
 // problem with the half-planes shifted by `shift`·‖a_k‖; `max_shifted` is
 // max_k (a_kᵀx − b_k − shift‖a_k‖) from Project().
 void FillKkt(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
-             const Eigen::Vector2d& box, double shift, const Point& p, double max_shifted, DenseQp2dResult& r) {
+             const Box& box, double shift, const Point& p, double max_shifted, DenseQp2dResult& r) {
   r.u = p.x;
   r.num_active = p.num_active;
   r.active[0] = p.active[0];
@@ -254,7 +261,7 @@ void FillKkt(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, s
     }
   }
   double box_viol = 0.0;
-  for (int c = 0; c < 2; ++c) box_viol = std::max(box_viol, std::abs(p.x[c]) - box[c]);
+  for (int c = 0; c < 2; ++c) box_viol = std::max({box_viol, p.x[c] - box.hi[c], box.lo[c] - p.x[c]});
   double viol = std::max(box_viol, max_shifted);
   const double viol_shifted = viol;
   if (shift != 0.0) {  // the unshifted violation (fallback only)
@@ -277,14 +284,15 @@ bool RowsValid(std::span<const Eigen::Vector2d> a, std::span<const double> b) {
 }  // namespace
 
 DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a,
-                               std::span<const double> b, const Eigen::Vector2d& box,
+                               std::span<const double> b, const Eigen::Vector2d& lower, const Eigen::Vector2d& upper,
                                const DenseQp2dOptions& options) noexcept {
   DenseQp2dResult r;
-  const bool box_ok = box.allFinite() && box.minCoeff() >= 0.0;
+  const Box box{lower, upper};
+  const bool box_ok = lower.allFinite() && upper.allFinite() && (upper - lower).minCoeff() >= 0.0;
   auto invalid = [&]() {
     r.status = Status::kInvalidInput;
     if (box_ok && u_nom.allFinite()) {
-      r.u = u_nom.cwiseMax(-box).cwiseMin(box);
+      r.u = u_nom.cwiseMax(lower).cwiseMin(upper);
     } else {
       r.u.setZero();
     }
@@ -309,7 +317,10 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eig
   for (std::size_t k = 0; k < a.size(); ++k) {
     const double nk = a[k].norm();
     if (nk == 0.0) continue;
-    const double worst = (std::abs(a[k].x()) * box.x() + std::abs(a[k].y()) * box.y() - b[k]) / nk;
+    // max of a_kᵀu over the box
+    const double top =
+        std::max(a[k].x() * lower.x(), a[k].x() * upper.x()) + std::max(a[k].y() * lower.y(), a[k].y() * upper.y());
+    const double worst = (top - b[k]) / nk;
     hi = std::max(hi, worst);
   }
   hi = hi * (1.0 + 1e-15) + 1e-300;  // the whole box is feasible at `hi`
@@ -327,7 +338,7 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eig
     // Cannot happen mathematically (the box is feasible at the initial hi);
     // keep the input safe-by-construction: the box-clamped nominal.
     r.status = Status::kNumericalFailure;
-    r.u = u_nom.cwiseMax(-box).cwiseMin(box);
+    r.u = u_nom.cwiseMax(lower).cwiseMin(upper);
     r.fell_back = true;
     return r;
   }
@@ -336,6 +347,21 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eig
   r.fell_back = true;
   r.slack = hi;
   return r;
+}
+
+DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a,
+                               std::span<const double> b, const Eigen::Vector2d& box,
+                               const DenseQp2dOptions& options) noexcept {
+  return SolveDenseQp2d(u_nom, a, b, -box, box, options);
+}
+
+Status DenseQp2dOptions::Validate(std::string* why) const {
+  return models::OptionsCheck("DenseQp2dOptions", why)
+      .NonNegative("parallel_tolerance", parallel_tolerance)
+      .NonNegative("empty_interval_tolerance", empty_interval_tolerance)
+      .NonNegative("fallback_tolerance", fallback_tolerance)
+      .IntAtLeast("fallback_max_bisections", fallback_max_bisections, 0)
+      .status();
 }
 
 }  // namespace concord::online

@@ -29,6 +29,7 @@
 
 #include <Eigen/Core>
 #include <span>
+#include <string>
 
 #include "concord/models/status.h"
 
@@ -47,6 +48,10 @@ struct DenseQp2dOptions {
   // `fallback_max_bisections` halvings.
   double fallback_tolerance = 1e-13;
   int fallback_max_bisections = 200;
+
+  // kSolved, or kInvalidInput with *why naming the field, its value and the
+  // rule: the tolerances finite and ≥ 0, fallback_max_bisections ≥ 0.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 struct DenseQp2dResult {
@@ -75,5 +80,14 @@ struct DenseQp2dResult {
 DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a,
                                std::span<const double> b, const Eigen::Vector2d& box,
                                const DenseQp2dOptions& options = {}) noexcept;
+
+// The same QP with the box replaced by general bounds lower ≤ u ≤ upper
+// (componentwise, lower ≤ upper, finite), e.g. the box intersected with the
+// velocity barriers of zbf_rows.h; "box side" above means a side of these
+// bounds, and the fallback keeps them hard. With lower = −box, upper = box it
+// is the call above, to the last bit.
+DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a,
+                               std::span<const double> b, const Eigen::Vector2d& lower, const Eigen::Vector2d& upper,
+                               const DenseQp2dOptions& options) noexcept;
 
 }  // namespace concord::online
