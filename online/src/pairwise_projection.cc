@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "concord/models/options_check.h"
+
 namespace concord::online {
 
 namespace {
@@ -37,19 +39,43 @@ double StepToBoundary(const Eigen::VectorXd& v, const Eigen::VectorXd& dv, int m
 
 }  // namespace
 
-void PairwiseProjector::Setup(int max_agents, int max_rows) {
-  max_agents_ = std::max(0, max_agents);
-  max_rows_ = std::max(0, max_rows);
+Status PairwiseProjectionOptions::Validate(std::string* why) const {
+  return models::OptionsCheck("PairwiseProjectionOptions", why)
+      .IntAtLeast("max_iterations", max_iterations, 1)
+      .NonNegative("margin", margin)
+      .Positive("tolerance", tolerance)
+      .NonNegative("rounding_tolerance", rounding_tolerance)
+      .InRange("step_fraction", step_fraction, 0.0, false, 1.0, false)
+      .status();
+}
+
+Status PairwiseProjector::Setup(int max_agents, int max_rows, const PairwiseProjectionOptions& options,
+                                std::string* why) {
+  set_up_ = false;
+  max_agents_ = max_rows_ = 0;
+  if (options.Validate(why) != Status::kSolved) return Status::kInvalidInput;
+  if (max_agents < 0 || max_rows < 0) {
+    if (why != nullptr)
+      *why = "PairwiseProjector::Setup expects max_agents ≥ 0 and max_rows ≥ 0, got " + std::to_string(max_agents) +
+             " and " + std::to_string(max_rows);
+    return Status::kInvalidInput;
+  }
+  options_ = options;
+  max_agents_ = max_agents;
+  max_rows_ = max_rows;
   const int n = 2 * max_agents_;
   h_.setZero(n, n);
   first_.assign(static_cast<std::size_t>(n), 0);
   for (Eigen::VectorXd* v : {&x_, &dx_, &rhs_, &rd_}) v->setZero(n);
   for (Eigen::VectorXd* v : {&s_, &z_, &b_, &rp_, &ds_, &dz_, &w_, &rc_, &ds_aff_, &dz_aff_}) v->setZero(max_rows_);
+  set_up_ = true;
+  return Status::kSolved;
 }
 
 PairwiseProjectionResult PairwiseProjector::Solve(std::span<const Eigen::Vector2d> u_nominal,
-                                                  std::span<const PairwiseRow> rows, std::span<Eigen::Vector2d> u,
-                                                  const PairwiseProjectionOptions& o) noexcept {
+                                                  std::span<const PairwiseRow> rows,
+                                                  std::span<Eigen::Vector2d> u) noexcept {
+  const PairwiseProjectionOptions& o = options_;
   PairwiseProjectionResult res;
   const int agents = static_cast<int>(u_nominal.size());
   const int n = 2 * agents, m = static_cast<int>(rows.size());
@@ -57,9 +83,7 @@ PairwiseProjectionResult PairwiseProjector::Solve(std::span<const Eigen::Vector2
     res.status = Status::kInvalidInput;
     return res;
   };
-  if (u.size() != u_nominal.size() || agents > max_agents_ || m > max_rows_ || !(o.margin >= 0.0) ||
-      o.max_iterations < 1 || !(o.tolerance > 0.0) || !(o.step_fraction > 0.0 && o.step_fraction < 1.0))
-    return invalid();
+  if (!set_up_ || u.size() != u_nominal.size() || agents > max_agents_ || m > max_rows_) return invalid();
   double b_scale = 0.0, x_scale = 0.0;
   for (int k = 0; k < m; ++k) {
     const PairwiseRow& r = rows[k];

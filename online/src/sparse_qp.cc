@@ -9,6 +9,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "concord/models/options_check.h"
 #include "internal/cholmod_factor.h"
 
 namespace concord::online {
@@ -63,8 +64,26 @@ struct SparseQpSolver::Structure {
   std::vector<int> plan_k, plan_row, plan_a, plan_b;
 };
 
+Status SparseQpOptions::Validate(std::string* why) const {
+  return models::OptionsCheck("SparseQpOptions", why)
+      .Positive("tolerance", tolerance)
+      .IntAtLeast("max_iterations", max_iterations, 1)
+      .NonNegative("primal_regularization", primal_regularization)
+      .NonNegative("dual_regularization", dual_regularization)
+      .IntAtLeast("max_refinement_steps", max_refinement_steps, 0)
+      .NonNegative("refinement_tolerance", refinement_tolerance)
+      .IntAtLeast("metis_min_size", metis_min_size, 0)
+      .NonNegative("centering_floor", centering_floor)
+      .InRange("step_fraction", step_fraction, 0.0, false, 1.0, false)
+      .Positive("infeasibility_tolerance", infeasibility_tolerance)
+      .Positive("warm_start_interior_margin", warm_start_interior_margin)
+      .status();
+}
+
 SparseQpSolver::SparseQpSolver(SparseQpOptions options)
-    : options_(options), factor_(std::make_unique<internal::CholmodFactor>()) {}
+    : options_(options), factor_(std::make_unique<internal::CholmodFactor>()) {
+  options_status_ = options_.Validate(&options_message_);
+}
 SparseQpSolver::~SparseQpSolver() = default;
 
 std::string SparseQpResult::Summary() const {
@@ -135,6 +154,7 @@ SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWa
     res.solve_time_s = Seconds(t_start);
     return res;
   };
+  if (options_status_ != Status::kSolved) return invalid(options_message_);
   if (pr.P.cols() != n)
     return invalid("SparseQpProblem.P must be square, got " + std::to_string(pr.P.rows()) + "×" +
                    std::to_string(pr.P.cols()));

@@ -27,7 +27,7 @@ TEST(PairwiseProjection, OneHalfPlaneIsTheClosedFormProjection) {
   const std::vector<PairwiseRow> rows = {{0, 1, {1.0, 1.0}, {-2.0, 0.5}, -1.0}};
   std::vector<Eigen::Vector2d> u(2);
   PairwiseProjector proj;
-  proj.Setup(2, 1);
+  ASSERT_EQ(proj.Setup(2, 1), Status::kSolved);
   const PairwiseProjectionResult r = proj.Solve(nominal, rows, u);
   ASSERT_EQ(r.status, Status::kSolved);
   // Projection of (û_0, û_1) onto {wᵀx ≤ b}: x = û − (wᵀû − b)/‖w‖² w.
@@ -70,7 +70,7 @@ TEST(PairwiseProjection, MatchesTheInteriorPointQpOnRandomProblems) {
       }
     std::vector<Eigen::Vector2d> u(n);
     PairwiseProjector proj;
-    proj.Setup(n, static_cast<int>(rows.size()));
+    ASSERT_EQ(proj.Setup(n, static_cast<int>(rows.size())), Status::kSolved);
     const PairwiseProjectionResult r = proj.Solve(nominal, rows, u);
     ASSERT_EQ(r.status, Status::kSolved) << "trial " << trial << " iterations " << r.iterations;
     max_iterations = std::max(max_iterations, r.iterations);
@@ -116,7 +116,7 @@ TEST(PairwiseProjection, EmptyPolyhedronIsNotReportedFeasible) {
   const std::vector<PairwiseRow> rows = {{0, 1, {1.0, 0.0}, {-1.0, 0.0}, -1.0}, {1, 0, {1.0, 0.0}, {-1.0, 0.0}, -1.0}};
   std::vector<Eigen::Vector2d> u(2);
   PairwiseProjector proj;
-  proj.Setup(2, 2);
+  ASSERT_EQ(proj.Setup(2, 2), Status::kSolved);
   const PairwiseProjectionResult r = proj.Solve(nominal, rows, u);
   EXPECT_NE(r.status, Status::kSolved);
   EXPECT_NE(r.status, Status::kSolvedInaccurate);
@@ -127,7 +127,7 @@ TEST(PairwiseProjection, RejectsBadRows) {
   const std::vector<Eigen::Vector2d> nominal = {{0.0, 0.0}, {0.0, 0.0}};
   std::vector<Eigen::Vector2d> u(2);
   PairwiseProjector proj;
-  proj.Setup(2, 1);
+  ASSERT_EQ(proj.Setup(2, 1), Status::kSolved);
   for (const PairwiseRow& bad : {PairwiseRow{2, -1, {1.0, 0.0}, {}, 0.0}, PairwiseRow{0, 0, {1.0, 0.0}, {}, 0.0},
                                  PairwiseRow{0, -1, {0.0, 0.0}, {}, 0.0}, PairwiseRow{0, 1, {NAN, 0.0}, {}, 0.0}}) {
     const std::vector<PairwiseRow> rows = {bad};

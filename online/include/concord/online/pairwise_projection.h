@@ -16,11 +16,12 @@
 // by an envelope (profile) Cholesky in dense storage reserved by Setup(). Feasibility is what the
 // caller needs exactly, so safety rows are tightened by `margin` (relative)
 // and a point is accepted only when it meets each of them exactly (rows
-// marked tighten = false: to rounding). No allocation and no throw after
-// Setup().
+// marked tighten = false: to rounding). Setup() checks the options and
+// allocates; Solve() neither allocates nor throws.
 
 #include <Eigen/Core>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "concord/models/status.h"
@@ -51,6 +52,11 @@ struct PairwiseProjectionOptions {
   double tolerance = 1e-10;
   double rounding_tolerance = 1e-12;  // for rows with tighten = false (relative)
   double step_fraction = 0.995;       // of the step to the boundary of s, z > 0
+
+  // kSolved, or kInvalidInput with *why naming the field, its value and the
+  // rule: max_iterations ≥ 1, margin and rounding_tolerance finite and ≥ 0,
+  // tolerance finite and > 0, step_fraction in (0, 1).
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 struct PairwiseProjectionResult {
@@ -72,17 +78,24 @@ struct PairwiseProjectionResult {
 
 class PairwiseProjector {
  public:
-  // Reserves storage for up to max_agents agents and max_rows rows.
-  void Setup(int max_agents, int max_rows);
+  // Reserves storage for up to max_agents agents and max_rows rows (both
+  // ≥ 0) and keeps the options. kInvalidInput (reason in *why) when a size is
+  // negative or the options fail Validate(); Solve() then returns
+  // kInvalidInput.
+  [[nodiscard]] Status Setup(int max_agents, int max_rows, const PairwiseProjectionOptions& options = {},
+                             std::string* why = nullptr);
   int max_agents() const { return max_agents_; }
   int max_rows() const { return max_rows_; }
+  const PairwiseProjectionOptions& options() const { return options_; }
 
   // u has u_nominal's size and receives the projection (or the last iterate).
   PairwiseProjectionResult Solve(std::span<const Eigen::Vector2d> u_nominal, std::span<const PairwiseRow> rows,
-                                 std::span<Eigen::Vector2d> u, const PairwiseProjectionOptions& options = {}) noexcept;
+                                 std::span<Eigen::Vector2d> u) noexcept;
 
  private:
   int max_agents_ = 0, max_rows_ = 0;
+  bool set_up_ = false;
+  PairwiseProjectionOptions options_;
   // Reduced matrix, then its Cholesky factor (lower, row-major), and the
   // first column of each row's envelope.
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> h_;

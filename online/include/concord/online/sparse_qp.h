@@ -88,6 +88,13 @@ struct SparseQpOptions {
   // Warm start: slacks and multipliers are lifted to at least this times
   // (1 + their ∞-norm) so the start is interior (dimensionless).
   double warm_start_interior_margin = 1e-3;
+
+  // kSolved, or kInvalidInput with *why naming the field, its value and the
+  // rule: tolerance, infeasibility_tolerance and warm_start_interior_margin
+  // finite and > 0; the regularisations, refinement_tolerance and
+  // centering_floor finite and ≥ 0; max_iterations ≥ 1,
+  // max_refinement_steps ≥ 0, metis_min_size ≥ 0; step_fraction in (0, 1).
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 // Start point for Solve(): x (n) and the row multipliers y (m) of a previous
@@ -128,13 +135,15 @@ struct SparseQpResult {
 
 class SparseQpSolver {
  public:
+  // Keeps the options, checked once here: options that fail Validate() make
+  // every Solve() return kInvalidInput with that message.
   explicit SparseQpSolver(SparseQpOptions options = {});
   ~SparseQpSolver();
   SparseQpSolver(const SparseQpSolver&) = delete;
   SparseQpSolver& operator=(const SparseQpSolver&) = delete;
 
-  // Solves the problem; invalid data (sizes, l > u, non-finite P, q, A) give
-  // kInvalidInput with the reason in `message`. Reuses the previous symbolic
+  // Solves the problem; invalid data (sizes, l > u, non-finite P, q, A) or
+  // options give kInvalidInput with the reason in `message`. Reuses the previous symbolic
   // analysis when the patterns of P and A and the bound classes are unchanged.
   SparseQpResult Solve(const SparseQpProblem& problem, const SparseQpWarmStart* warm = nullptr);
 
@@ -143,6 +152,8 @@ class SparseQpSolver {
  private:
   struct Structure;
   SparseQpOptions options_;
+  Status options_status_ = Status::kSolved;
+  std::string options_message_;
   std::unique_ptr<Structure> s_;
   std::unique_ptr<internal::CholmodFactor> factor_;
 };
