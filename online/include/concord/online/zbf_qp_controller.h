@@ -5,8 +5,7 @@
 //   u_i* = argmin ½‖u_i − û_i‖²
 //          s.t. −Δp_ijᵀ u_i ≤ α_i/(α_i+α_j) b_ij    ∀ j ∈ N_i           (6.22)
 //               −Δp_ioᵀ u_i ≤ b_io                  ∀ static obstacles o (α_o = 0, v_o = 0)
-//               u_{i,c} ≤ k_v (β_i − v_{i,c}),  −u_{i,c} ≤ k_v (β_i + v_{i,c})   c = x, y
-//               ‖u_i‖∞ ≤ α_i
+//               lo_{i,c} ≤ u_{i,c} ≤ hi_{i,c}   c = x, y   (‖u_i‖∞ ≤ α_i and the velocity barriers)
 //
 // with h_ij, b_ij from zbf.h (6.15), (6.21), û_i the nominal input (e.g. the
 // LQR consensus law (6.3), lqr_consensus_controller.h), and N_i the agents
@@ -19,7 +18,11 @@
 // (6.24)) are enforced by the first-order barriers h_v = β_i ∓ v_{i,c} with
 // the linear class-K function k_v·h: u_{i,c} ≤ k_v(β_i − v_{i,c}) and
 // −u_{i,c} ≤ k_v(β_i + v_{i,c}). With k_v·T ≤ 1 they keep |v_{i,c}| ≤ β_i
-// exactly under a zero-order hold of period T (v⁺ = v + T u ≤ β).
+// exactly under a zero-order hold of period T (v⁺ = v + T u ≤ β). They are
+// clamped into the box and merged with it into one hard interval
+// lo_{i,c} ≤ u_{i,c} ≤ hi_{i,c} per coordinate, the same in all three QPs
+// (per-agent, repair, centralized); the rule and why: zbf_rows.h, which
+// builds every row of the three.
 //
 // Split of b_ij between the two agents (ZbfShareRule). The thesis' (6.22)
 // gives agent i the share α_i/(α_i+α_j). With the velocity barriers that
@@ -48,7 +51,7 @@
 //        the agent's own share (same rule as above) for pairs with agents
 //        outside G (whose per-agent QPs were feasible and already meet the
 //        other share, so (6.19) holds for those pairs too),
-//        obstacles, velocity barriers and the box of every member,
+//        obstacles and the bounds (box and velocity barriers) of every member,
 // by pairwise_projection.h. This is the centralized QP restricted to G, i.e.
 // a one- to `repair_hops`-hop negotiation between neighbours. If a group's QP
 // finds no feasible point the hop count grows by one, up to
@@ -57,9 +60,9 @@
 //
 // Setup() checks everything and allocates; Step() never allocates or throws.
 // When an agent's QP is infeasible and not repaired it gets the minimal-slack
-// fallback of dense_qp2d.h with the box kept hard, its flag in fell_back()
-// is set and the step's status is kPrimalInfeasible — never a silent unsafe
-// input.
+// fallback of dense_qp2d.h with its bounds (box and velocity barriers) kept
+// hard, its flag in fell_back() is set and the step's status is
+// kPrimalInfeasible — never a silent unsafe input.
 
 #include <Eigen/Core>
 #include <limits>
@@ -73,23 +76,16 @@
 #include "concord/online/pairwise_projection.h"
 #include "concord/online/sparse_qp.h"
 #include "concord/online/zbf.h"
+#include "concord/online/zbf_rows.h"
 
 namespace concord::online {
-
-struct CircularObstacle {
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // m
-  double radius_m = 0.0;                             // ≥ 0; enters the distance: D = D_s + radius
-};
 
 enum class ZbfRepair {
   kNone,           // infeasible per-agent QPs go straight to the minimal-slack fallback
   kNeighbourhood,  // joint QP over the infeasible agents' neighbourhoods first (see above)
 };
 
-enum class ZbfShareRule {
-  kCapacity,    // c_i/(c_i + c_j), see above (default)
-  kAlphaRatio,  // α_i/(α_i + α_j), (6.22) as printed
-};
+// CircularObstacle and ZbfShareRule are declared in zbf_rows.h.
 
 struct ZbfQpOptions {
   double safety_distance_m = 0.1;  // D_s > 0 of (6.15)
@@ -119,6 +115,14 @@ struct ZbfQpOptions {
   int repair_max_agents = 256;
   int repair_max_rows = 32768;
   PairwiseProjectionOptions repair_solver;
+
+  // kSolved, or kInvalidInput with *why naming the field, its value and the
+  // rule (e.g. "ZbfQpOptions.gamma must be finite and > 0, got -1"): the
+  // scalars above, alpha and beta of one size ≥ 1 with finite entries > 0,
+  // the obstacles, qp, and (with repair = kNeighbourhood) the repair fields and
+  // repair_solver; a sensing radius below some agent's corrected (6.23)
+  // radius unless allow_short_radius.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 // Diagnostics of the last Step().
@@ -160,18 +164,29 @@ class ZbfQpController {
   bool AssembleCentralized(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
                            std::span<const Eigen::Vector2d> u_nominal, SparseQpProblem& qp);
 
-  // Agent i's half-planes exactly as the last Step() formed them (call it
-  // after Step() with the same p, v: it reuses that step's neighbour grid);
-  // they stay valid until the next call. For export, tests and benchmarks.
-  // Returns the number of rows (0 when not set up or i is out of range).
+  // Agent i's half-planes (pair shares, then obstacles) exactly as the last
+  // Step() formed them (call it after Step() with the same p, v: it reuses
+  // that step's neighbour grid); they stay valid until the next call. The
+  // velocity barriers are not half-planes but part of the bounds: the second
+  // form also returns them (lo ≤ u_i ≤ hi, see InputBounds()). For export,
+  // tests and benchmarks. Returns the number of rows (0 when not set up or i
+  // is out of range).
   int AgentConstraints(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
                        std::span<const Eigen::Vector2d>& a, std::span<const double>& b) noexcept;
+  int AgentConstraints(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                       std::span<const Eigen::Vector2d>& a, std::span<const double>& b, Eigen::Vector2d& lo,
+                       Eigen::Vector2d& hi) noexcept;
 
   int num_agents() const { return n_; }
   // Neighbour radius R_i actually used for agent i (m).
-  double radius(int i) const { return radius_[i]; }
+  double radius(int i) const { return rows_.radius(i); }
   // Corrected (6.23) radius of agent i (m), whatever sensing_radius_m says.
-  double corrected_radius(int i) const { return corrected_radius_[i]; }
+  double corrected_radius(int i) const { return rows_.corrected_radius(i); }
+  // Bounds lo ≤ u_{i,c} ≤ hi of agent i's coordinate c (0: x, 1: y) for
+  // velocities v: the box and the velocity barrier by the rule of zbf_rows.h.
+  // Valid after Setup() and a Step() or AssembleCentralized() (which note the
+  // step's velocities); no check of i, c or v.
+  void InputBounds(int i, int c, std::span<const Eigen::Vector2d> v, double& lo, double& hi) const noexcept;
   const ZbfStepStats& stats() const { return stats_; }
   // 1 where agent i is on the minimal-slack fallback after the last Step().
   const std::vector<unsigned char>& fell_back() const { return fell_back_; }
@@ -181,15 +196,6 @@ class ZbfQpController {
  private:
   bool Check(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
              std::span<const Eigen::Vector2d> u_nominal, std::size_t nu) const noexcept;
-  // Capacity c_i of agent i to accelerate along the unit vector `dir` this
-  // step under its box and velocity barriers (≥ 0).
-  double PushCapacity(int i, const Eigen::Vector2d& dir, std::span<const Eigen::Vector2d> v) const noexcept;
-  // Fills the rows of agent i's QP; returns their number.
-  int AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) noexcept;
-  // Bounds lo ≤ u_{i,c} ≤ hi from the box and the velocity barrier.
-  void InputBounds(int i, int c, std::span<const Eigen::Vector2d> v, double& lo, double& hi) const noexcept;
-  // Share of b_ij that agent i takes under the share rule (6.22).
-  double Share(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v) const noexcept;
   // Neighbourhood repair of the agents flagged in fell_back_ (see above).
   void Repair(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
               std::span<const Eigen::Vector2d> u_nominal, std::span<Eigen::Vector2d> u) noexcept;
@@ -200,16 +206,10 @@ class ZbfQpController {
   ZbfQpOptions options_;
   int n_ = 0;
   bool set_up_ = false;
-  double max_radius_ = 0.0;
-  std::vector<double> radius_, corrected_radius_, obstacle_radius_;  // obstacle_radius_: per agent, added to D + r_o
-  NeighbourGrid grid_;
+  ZbfRows rows_;  // every row of the three QPs (zbf_rows.h)
   std::vector<Eigen::Vector2d> rows_a_;
   std::vector<double> rows_b_;
   std::vector<unsigned char> fell_back_;
-  // 1 where no velocity barrier can bind agent i this step (k_v(β_i − ‖v_i‖∞)
-  // ≥ α_i): then its push capacity is α_i‖dir‖₁ and a pair of two such agents
-  // gets the (6.22) share without computing capacities.
-  std::vector<unsigned char> box_only_;
   // Repair storage (allocated in Setup()): hop distance and group label per
   // agent, BFS queue, one group's members, local index per agent, rows,
   // multipliers and the group's nominal and repaired inputs.

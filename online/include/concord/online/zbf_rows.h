@@ -1,0 +1,188 @@
+#pragma once
+// ZbfRows: the one builder of the Chapter 6 ZBF constraint rows, shared by the
+// three QPs of zbf_qp_controller.h:
+//
+//  * the per-agent QP (6.24) of agent i: AgentRows() (half-planes in u_i) and
+//    InputBounds() (the box of the 2-D solver, dense_qp2d.h);
+//  * the neighbourhood repair's joint QP over a group G of agents:
+//    GroupRows() (rows of pairwise_projection.h);
+//  * the centralized QP (6.19)–(6.21) over all 2N inputs: CentralizedRows()
+//    (rows of sparse_qp.h).
+//
+// The rows, for positions p and velocities v, Δp_ij = p_i − p_j:
+//
+//  pair      −Δp_ijᵀu_i + Δp_ijᵀu_j ≤ b_ij  (6.19)/(6.20), b_ij of (6.21) with α_i + α_j,
+//            for every neighbour pair: ‖Δp_ij‖ ≤ max(R_i, R_j), R_i the neighbour
+//            radius (the corrected (6.23), or the sensing radius). A QP that
+//            holds u_i but not u_j takes agent i's share (6.22):
+//            −Δp_ijᵀu_i ≤ s_ij b_ij with s_ij from the share rule (ZbfShareRule,
+//            zbf_qp_controller.h), s_ij + s_ji = 1;
+//  obstacle  −Δp_ioᵀu_i ≤ b_io with α_o = 0, v_o = 0 and D = D_s + r_o, for every
+//            obstacle with ‖p_i − c_o‖ − r_o within agent i's obstacle radius
+//            ((6.23) with α_j = β_j = 0); the robot takes the whole b_io;
+//  bounds    lo_{i,c} ≤ u_{i,c} ≤ hi_{i,c}, c = x, y: the box ‖u_i‖∞ ≤ α_i and the
+//            velocity barrier, by the rule below.
+//
+// Velocity rows: one rule for all three QPs. The first-order barriers
+// h = β_i ∓ v_{i,c} with the linear class-K gain k_v give
+// u_{i,c} ≤ k_v(β_i − v_{i,c}) and −u_{i,c} ≤ k_v(β_i + v_{i,c}). Each is clamped
+// into the box and intersected with it:
+//
+//   hi_{i,c} = min(α_i, max(−α_i,  k_v(β_i − v_{i,c})))
+//   lo_{i,c} = max(−α_i, min(α_i, −k_v(β_i + v_{i,c})))
+//
+// one interval per coordinate, never empty (β_i > 0 gives k_v(β_i − v) > −k_v(β_i + v)),
+// and it is a HARD bound in every QP: the box of the per-agent 2-D solver
+// (which keeps its box hard, also in its minimal-slack fallback), two rows
+// with tighten = false and an exact clamp afterwards in the group QP, one
+// ranged row lo ≤ u_{i,c} ≤ hi in the centralized QP. With
+// enforce_velocity_limits = false the interval is the box alone. Why this rule:
+//  (a) the interval can always be met, so the velocity limit never makes a QP
+//      infeasible and never needs relaxing: an agent already faster than
+//      β_i + α_i/k_v gets full braking in that coordinate (the clamp) instead of
+//      an empty set;
+//  (b) hard everywhere keeps ‖v_i‖∞ ≤ β_i (under a zero-order hold of period
+//      T with k_v·T ≤ 1) for every agent, including one on the fallback — and
+//      the neighbour radius (6.23) and the capacity share are computed from
+//      exactly that bound, so a relaxed velocity row would void them for the
+//      other agents;
+//  (c) the three QPs give an agent the same feasible set of inputs, so the
+//      answer of the group or the centralized QP meets the per-agent bounds.
+// (Before this builder the per-agent QP formed the barriers as half-planes,
+// relaxed by its fallback together with the safety rows, and the group and
+// centralized QPs used the unclamped interval, empty when |v_{i,c}| > β_i + α_i/k_v.)
+//
+// Setup() allocates; Prepare() and the row functions (but CentralizedRows())
+// neither allocate nor throw.
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "concord/models/status.h"
+#include "concord/online/neighbour_grid.h"
+#include "concord/online/pairwise_projection.h"
+#include "concord/online/zbf.h"
+
+namespace concord::online {
+
+struct CircularObstacle {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // m
+  double radius_m = 0.0;                             // ≥ 0; enters the distance: D = D_s + radius
+};
+
+enum class ZbfShareRule {
+  kCapacity,    // c_i/(c_i + c_j), see zbf_qp_controller.h (default)
+  kAlphaRatio,  // α_i/(α_i + α_j), (6.22) as printed
+};
+
+struct ZbfQpOptions;  // zbf_qp_controller.h
+
+// Counters and extremes of the rows AgentRows() formed.
+struct ZbfRowStats {
+  int pair_constraints = 0;      // agent–agent rows (each pair counted from both sides)
+  int obstacle_constraints = 0;  // agent–obstacle rows
+  int max_neighbours = 0;        // largest number of pair rows of one agent
+  int inside_margin = 0;         // rows formed with ‖Δp‖ − D ≤ min_gap (already unsafe)
+  double min_barrier = std::numeric_limits<double>::infinity();      // min h over the rows
+  double min_clearance_m = std::numeric_limits<double>::infinity();  // min ‖Δp‖ − D over the rows
+};
+
+class ZbfRows {
+ public:
+  // Per-agent radii (6.23), obstacles and the neighbour grid for N agents
+  // from options that passed ZbfQpOptions::Validate() with alpha and beta of
+  // size N. Allocates. Returns kInvalidInput (reason in *why) only when the
+  // neighbour grid cannot be set up.
+  [[nodiscard]] Status Setup(int num_agents, const ZbfQpOptions& options, std::string* why);
+
+  // Sorts the positions p into the neighbour grid and notes, per agent,
+  // whether a velocity barrier can bind this step. Call once per step before
+  // the row functions, with p and v of size N (finite); p must stay alive and
+  // unchanged while rows are formed. False when the grid rejects p.
+  bool Prepare(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) noexcept;
+
+  // Agent i's half-planes of (6.24): its share of every pair row, then its
+  // obstacle rows, as a[k]ᵀu_i ≤ b[k]; a and b hold at least
+  // max_agent_rows() entries. Adds to `stats`. Returns the number of rows.
+  int AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                std::span<Eigen::Vector2d> a, std::span<double> b, ZbfRowStats& stats) const noexcept;
+
+  // Agent i's bounds lo ≤ u_i ≤ hi (componentwise; the velocity-row rule above).
+  void InputBounds(int i, std::span<const Eigen::Vector2d> v, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const noexcept;
+
+  // The joint QP of the agents group[0 … G−1] (local index k = position in
+  // `group`; local[j] = j's local index, −1 outside the group): the whole pair
+  // row once for each pair inside the group, agent i's share for each pair
+  // with an agent outside it, obstacle rows, and the bounds as two rows per
+  // coordinate with tighten = false. Returns the number of rows written to
+  // `out`, or −1 when they do not fit.
+  int GroupRows(std::span<const int> group, std::span<const int> local, std::span<const Eigen::Vector2d> p,
+                std::span<const Eigen::Vector2d> v, std::span<PairwiseRow> out) const noexcept;
+
+  // The rows of the centralized QP over x = (u_0, …, u_{N−1}) as triplets of
+  // A (row, column 2i + c, value) and bounds lower ≤ A x ≤ upper, appended:
+  // pair rows (i < j) first, then obstacle rows, then per agent the two
+  // coordinate bounds. Allocates (reference and benchmark path). Returns the
+  // number of rows.
+  int CentralizedRows(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                      std::vector<Eigen::Triplet<double>>& triplets, std::vector<double>& lower,
+                      std::vector<double>& upper) const;
+
+  // Share of b_ij that agent i takes under the share rule, for the pair terms z of (i, j).
+  double Share(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v) const noexcept;
+
+  // Calls f(j, ‖p_j − p_i‖) for every neighbour j of agent i: ‖Δp_ij‖ ≤ max(R_i, R_j).
+  // Uses the grid of the last Prepare().
+  template <class F>
+  void ForEachNeighbour(int i, F&& f) const noexcept {
+    grid_.ForEachNeighbour(i, max_radius_, [&](int j, double d) {
+      if (d <= std::max(radius_[i], radius_[j])) f(j, d);
+    });
+  }
+
+  int num_agents() const { return n_; }
+  // Neighbour radius R_i used for agent i, and its corrected (6.23) radius (m).
+  double radius(int i) const { return radius_[i]; }
+  double corrected_radius(int i) const { return corrected_radius_[i]; }
+  // Upper bound on AgentRows() (N − 1 pairs plus every obstacle).
+  int max_agent_rows() const { return max_agent_rows_; }
+
+ private:
+  ZbfPair Pair(int i, int j, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) const noexcept {
+    return ComputeZbfPair(p[i], v[i], p[j], v[j], alpha_[i] + alpha_[j], safety_distance_m_, gamma_, min_gap_m_);
+  }
+  // f(z, D) for every obstacle within agent i's obstacle radius, D = D_s + r_o.
+  template <class F>
+  void ForEachObstacle(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                       F&& f) const noexcept {
+    for (const CircularObstacle& ob : obstacles_) {
+      const double offset = safety_distance_m_ + ob.radius_m;
+      if ((p[i] - ob.centre).norm() - ob.radius_m > obstacle_radius_[i]) continue;
+      f(ComputeZbfPair(p[i], v[i], ob.centre, Eigen::Vector2d::Zero(), alpha_[i], offset, gamma_, min_gap_m_), offset);
+    }
+  }
+  // Capacity c_i of agent i to accelerate along the unit vector `dir` this
+  // step within its bounds (≥ 0): Σ_c |dir_c| max(0, hi_c or −lo_c by the sign of dir_c).
+  double PushCapacity(int i, const Eigen::Vector2d& dir, std::span<const Eigen::Vector2d> v) const noexcept;
+
+  int n_ = 0;
+  int max_agent_rows_ = 0;
+  double safety_distance_m_ = 0.0, gamma_ = 0.0, min_gap_m_ = 0.0, velocity_gain_ = 0.0, max_radius_ = 0.0;
+  bool enforce_velocity_limits_ = true;
+  ZbfShareRule share_rule_ = ZbfShareRule::kCapacity;
+  std::vector<double> alpha_, beta_;
+  std::vector<double> radius_, corrected_radius_, obstacle_radius_;
+  std::vector<CircularObstacle> obstacles_;
+  NeighbourGrid grid_;
+  // 1 where no velocity barrier can bind agent i this step (k_v(β_i − ‖v_i‖∞)
+  // ≥ α_i): its bounds are the box, its push capacity α_i‖dir‖₁, and a pair of
+  // two such agents gets the (6.22) share without computing capacities.
+  std::vector<unsigned char> box_only_;
+};
+
+}  // namespace concord::online

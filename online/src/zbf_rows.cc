@@ -1,0 +1,190 @@
+#include "concord/online/zbf_rows.h"
+
+#include <cmath>
+
+#include "concord/online/zbf_qp_controller.h"
+
+namespace concord::online {
+
+Status ZbfRows::Setup(int num_agents, const ZbfQpOptions& o, std::string* why) {
+  const std::size_t n = static_cast<std::size_t>(std::max(0, num_agents));
+  n_ = 0;
+  safety_distance_m_ = o.safety_distance_m;
+  gamma_ = o.gamma;
+  min_gap_m_ = o.min_gap_m;
+  velocity_gain_ = o.velocity_barrier_gain_per_s;
+  enforce_velocity_limits_ = o.enforce_velocity_limits;
+  share_rule_ = o.share_rule;
+  alpha_ = o.alpha;
+  beta_ = o.beta;
+  obstacles_ = o.obstacles;
+  const double alpha_min = *std::min_element(alpha_.begin(), alpha_.end());
+  const double beta_max = *std::max_element(beta_.begin(), beta_.end());
+  radius_.assign(n, 0.0);
+  corrected_radius_.assign(n, 0.0);
+  obstacle_radius_.assign(n, 0.0);
+  max_radius_ = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    corrected_radius_[i] = NeighbourRadius(o.safety_distance_m, alpha_[i], alpha_min, beta_[i], beta_max, o.gamma);
+    // Obstacles: (6.23) with α_j = 0 and β_j = 0 (they neither brake nor move).
+    const double obstacle_corrected = NeighbourRadius(o.safety_distance_m, alpha_[i], 0.0, beta_[i], 0.0, o.gamma);
+    if (o.sensing_radius_m > 0.0) {
+      radius_[i] = o.sensing_radius_m;
+      obstacle_radius_[i] = std::max(o.sensing_radius_m, o.allow_short_radius ? 0.0 : obstacle_corrected);
+    } else {
+      radius_[i] = corrected_radius_[i];
+      obstacle_radius_[i] = obstacle_corrected;
+    }
+    max_radius_ = std::max(max_radius_, radius_[i]);
+  }
+  if (!grid_.Setup(num_agents, max_radius_)) {
+    if (why != nullptr) *why = "ZbfRows: neighbour grid setup failed (radius " + std::to_string(max_radius_) + " m)";
+    return Status::kInvalidInput;
+  }
+  box_only_.assign(n, 0);
+  max_agent_rows_ = static_cast<int>(n - 1 + obstacles_.size());
+  n_ = num_agents;
+  return Status::kSolved;
+}
+
+bool ZbfRows::Prepare(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) noexcept {
+  if (!grid_.Build(p)) return false;
+  for (int i = 0; i < n_; ++i) {
+    box_only_[i] =
+        !enforce_velocity_limits_ || velocity_gain_ * (beta_[i] - v[i].lpNorm<Eigen::Infinity>()) >= alpha_[i];
+  }
+  return true;
+}
+
+void ZbfRows::InputBounds(int i, std::span<const Eigen::Vector2d> v, Eigen::Vector2d& lo,
+                          Eigen::Vector2d& hi) const noexcept {
+  const double a = alpha_[i];
+  hi.setConstant(a);  // the box ‖u_i‖∞ ≤ α_i
+  lo.setConstant(-a);
+  if (!enforce_velocity_limits_ || box_only_[i]) return;
+  for (int c = 0; c < 2; ++c) {  // the velocity barriers, clamped into the box
+    hi[c] = std::min(a, std::max(-a, velocity_gain_ * (beta_[i] - v[i][c])));
+    lo[c] = std::max(-a, std::min(a, -velocity_gain_ * (beta_[i] + v[i][c])));
+  }
+}
+
+double ZbfRows::PushCapacity(int i, const Eigen::Vector2d& dir, std::span<const Eigen::Vector2d> v) const noexcept {
+  Eigen::Vector2d lo, hi;
+  InputBounds(i, v, lo, hi);
+  double c = 0.0;
+  for (int k = 0; k < 2; ++k) c += std::abs(dir[k]) * std::max(0.0, dir[k] >= 0.0 ? hi[k] : -lo[k]);
+  return c;
+}
+
+double ZbfRows::Share(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v) const noexcept {
+  double share = alpha_[i] / (alpha_[i] + alpha_[j]);  // (6.22)
+  if (share_rule_ == ZbfShareRule::kCapacity && z.distance > 0.0 && !(box_only_[i] && box_only_[j])) {
+    const Eigen::Vector2d away = z.dp / z.distance;  // pushes i away from j
+    const double ci = PushCapacity(i, away, v), cj = PushCapacity(j, -away, v);
+    if (ci + cj > 0.0) share = ci / (ci + cj);
+  }
+  return share;
+}
+
+int ZbfRows::AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                       std::span<Eigen::Vector2d> a, std::span<double> b, ZbfRowStats& stats) const noexcept {
+  int rows = 0;
+  auto note = [&](const ZbfPair& z, double offset) {
+    stats.min_barrier = std::min(stats.min_barrier, z.h);
+    stats.min_clearance_m = std::min(stats.min_clearance_m, z.distance - offset);
+    if (z.inside_margin) ++stats.inside_margin;
+  };
+  ForEachNeighbour(i, [&](int j, double) {
+    const ZbfPair z = Pair(i, j, p, v);
+    a[rows] = -z.dp;                    // Ā_ij = −Δp_ijᵀ (6.24)
+    b[rows] = Share(i, j, z, v) * z.b;  // b̄_ij (6.22), split by the share rule
+    ++rows;
+    note(z, safety_distance_m_);
+  });
+  stats.pair_constraints += rows;
+  stats.max_neighbours = std::max(stats.max_neighbours, rows);
+  ForEachObstacle(i, p, v, [&](const ZbfPair& z, double offset) {
+    a[rows] = -z.dp;
+    b[rows] = z.b;  // α_o = 0: the robot takes the whole b_io
+    ++rows;
+    ++stats.obstacle_constraints;
+    note(z, offset);
+  });
+  return rows;
+}
+
+int ZbfRows::GroupRows(std::span<const int> group, std::span<const int> local, std::span<const Eigen::Vector2d> p,
+                       std::span<const Eigen::Vector2d> v, std::span<PairwiseRow> out) const noexcept {
+  const int capacity = static_cast<int>(out.size());
+  int rows = 0;
+  bool overflow = false;
+  auto add = [&](int li, int lj, const Eigen::Vector2d& a, const Eigen::Vector2d& c, double b, bool tighten) {
+    if (rows == capacity) {
+      overflow = true;
+      return;
+    }
+    out[rows++] = PairwiseRow{li, lj, a, c, b, tighten};
+  };
+  const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
+  for (std::size_t k = 0; k < group.size() && !overflow; ++k) {
+    const int i = group[k], li = static_cast<int>(k);
+    ForEachNeighbour(i, [&](int j, double) {
+      const int lj = local[j];
+      if (lj >= 0 && j < i) return;  // the pair row was added from j's side
+      const ZbfPair z = Pair(i, j, p, v);
+      if (lj >= 0) {
+        add(li, lj, -z.dp, z.dp, z.b, true);  // (6.19)–(6.21), the whole b_ij
+      } else {
+        add(li, -1, -z.dp, zero, Share(i, j, z, v) * z.b, true);  // i's share; j meets the rest
+      }
+    });
+    ForEachObstacle(i, p, v, [&](const ZbfPair& z, double) { add(li, -1, -z.dp, zero, z.b, true); });
+    Eigen::Vector2d lo, hi;
+    InputBounds(i, v, lo, hi);
+    for (int c = 0; c < 2; ++c) {  // hard: solved as given, clamped exactly by the caller
+      const Eigen::Vector2d e = Eigen::Vector2d::Unit(c);
+      add(li, -1, e, zero, hi[c], false);
+      add(li, -1, -e, zero, -lo[c], false);
+    }
+  }
+  return overflow ? -1 : rows;
+}
+
+int ZbfRows::CentralizedRows(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                             std::vector<Eigen::Triplet<double>>& t, std::vector<double>& lower,
+                             std::vector<double>& upper) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  int row = 0;
+  // Row `row`: a·u_i (+ c·u_j when j ≥ 0) ≤ b.
+  auto half_plane = [&](int i, int j, const Eigen::Vector2d& a, double b) {
+    t.emplace_back(row, 2 * i, a.x());
+    t.emplace_back(row, 2 * i + 1, a.y());
+    if (j >= 0) t.emplace_back(row, 2 * j, -a.x()), t.emplace_back(row, 2 * j + 1, -a.y());
+    lower.push_back(-inf);
+    upper.push_back(b);
+    ++row;
+  };
+  for (int i = 0; i < n_; ++i) {
+    ForEachNeighbour(i, [&](int j, double) {
+      if (j < i) return;
+      const ZbfPair z = Pair(i, j, p, v);
+      half_plane(i, j, -z.dp, z.b);  // (6.20): A_ij = [… −Δp_ijᵀ (agent i) … Δp_ijᵀ (agent j) …]
+    });
+  }
+  for (int i = 0; i < n_; ++i) {
+    ForEachObstacle(i, p, v, [&](const ZbfPair& z, double) { half_plane(i, -1, -z.dp, z.b); });
+  }
+  for (int i = 0; i < n_; ++i) {
+    Eigen::Vector2d lo, hi;
+    InputBounds(i, v, lo, hi);
+    for (int c = 0; c < 2; ++c) {
+      t.emplace_back(row, 2 * i + c, 1.0);
+      lower.push_back(lo[c]);
+      upper.push_back(hi[c]);
+      ++row;
+    }
+  }
+  return row;
+}
+
+}  // namespace concord::online
