@@ -7,55 +7,35 @@
 #include <stdexcept>
 #include <string>
 
+#include "concord/models/options_check.h"
 #include "internal/odeint_backend.h"
 
 namespace concord::models {
-namespace {
 
-bool FiniteNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
-bool FinitePositive(double v) { return std::isfinite(v) && v > 0.0; }
-
-// The first broken rule of the options, or "" when they are valid.
-std::string OptionsProblem(const AdaptiveIntegratorOptions& o) {
-  std::ostringstream msg;
-  if (!FiniteNonNegative(o.absolute_tolerance)) {
-    msg << "AdaptiveIntegratorOptions.absolute_tolerance must be finite and ≥ 0, got " << o.absolute_tolerance;
-  } else if (!FiniteNonNegative(o.relative_tolerance)) {
-    msg << "AdaptiveIntegratorOptions.relative_tolerance must be finite and ≥ 0, got " << o.relative_tolerance;
-  } else if (o.absolute_tolerance == 0.0 && o.relative_tolerance == 0.0) {
-    msg << "AdaptiveIntegratorOptions: absolute_tolerance and relative_tolerance are both 0";
-  } else if (!FinitePositive(o.initial_step_s)) {
-    msg << "AdaptiveIntegratorOptions.initial_step_s must be finite and > 0, got " << o.initial_step_s;
-  } else if (!FiniteNonNegative(o.max_step_s)) {
-    msg << "AdaptiveIntegratorOptions.max_step_s must be finite and ≥ 0 (0 = unlimited), got " << o.max_step_s;
-  } else if (!FiniteNonNegative(o.min_step_s)) {
-    msg << "AdaptiveIntegratorOptions.min_step_s must be finite and ≥ 0, got " << o.min_step_s;
-  } else if (o.max_steps <= 0) {
-    msg << "AdaptiveIntegratorOptions.max_steps must be > 0, got " << o.max_steps;
-  } else if (!FinitePositive(o.finite_difference_step)) {
-    msg << "AdaptiveIntegratorOptions.finite_difference_step must be finite and > 0, got " << o.finite_difference_step;
-  } else if (o.error_weight.size() != 0 && o.method != AdaptiveMethod::kRosenbrock4) {
-    msg << "AdaptiveIntegratorOptions.error_weight is supported by kRosenbrock4 only (leave it empty)";
-  } else {
-    for (Eigen::Index i = 0; i < o.error_weight.size(); ++i) {
-      if (!FinitePositive(o.error_weight[i])) {
-        msg << "AdaptiveIntegratorOptions.error_weight[" << i << "] must be finite and > 0, got " << o.error_weight[i];
-        break;
-      }
-    }
-  }
-  return msg.str();
+Status AdaptiveIntegratorOptions::Validate(std::string* why) const {
+  OptionsCheck check("AdaptiveIntegratorOptions", why);
+  check.NonNegative("absolute_tolerance", absolute_tolerance)
+      .NonNegative("relative_tolerance", relative_tolerance)
+      .Rule(absolute_tolerance > 0.0 || relative_tolerance > 0.0, "relative_tolerance",
+            "be > 0 when absolute_tolerance is 0", relative_tolerance)
+      .Positive("initial_step_s", initial_step_s)
+      .NonNegative("max_step_s", max_step_s)
+      .NonNegative("min_step_s", min_step_s)
+      .IntAtLeast("max_steps", max_steps, 1)
+      .Positive("finite_difference_step", finite_difference_step)
+      .Rule(error_weight.size() == 0 || method == AdaptiveMethod::kRosenbrock4, "error_weight",
+            "be empty unless method is kRosenbrock4", "size " + std::to_string(error_weight.size()));
+  for (Eigen::Index i = 0; i < error_weight.size() && check.ok(); ++i)
+    check.Positive("error_weight[" + std::to_string(i) + "]", error_weight[i]);
+  return check.status();
 }
 
-}  // namespace
-
-Status AdaptiveIntegratorOptions::Validate() const {
-  return OptionsProblem(*this).empty() ? Status::kSolved : Status::kInvalidInput;
-}
-
-Status EventLocationOptions::Validate() const {
-  if (!FinitePositive(time_tolerance_s) || max_iterations <= 0 || subintervals < 1) return Status::kInvalidInput;
-  return Status::kSolved;
+Status EventLocationOptions::Validate(std::string* why) const {
+  return OptionsCheck("EventLocationOptions", why)
+      .Positive("time_tolerance_s", time_tolerance_s)
+      .IntAtLeast("max_iterations", max_iterations, 1)
+      .IntAtLeast("subintervals", subintervals, 1)
+      .status();
 }
 
 struct AdaptiveIntegrator::Impl {
@@ -124,8 +104,8 @@ struct AdaptiveIntegrator::Impl {
 AdaptiveIntegrator::AdaptiveIntegrator(OdeRhs f, const AdaptiveIntegratorOptions& options, OdeJacobian jacobian)
     : impl_(std::make_unique<Impl>()) {
   if (!f) throw std::invalid_argument("AdaptiveIntegrator: empty right-hand side f");
-  const std::string problem = OptionsProblem(options);
-  if (!problem.empty()) throw std::invalid_argument(problem);
+  std::string why;
+  if (options.Validate(&why) != Status::kSolved) throw std::invalid_argument(why);
   impl_->f = std::move(f);
   impl_->jacobian = std::move(jacobian);
   impl_->options = options;
@@ -295,13 +275,8 @@ void AdaptiveIntegrator::Interpolate(double t, Eigen::Ref<Eigen::VectorXd> x) co
 
 EventLocation LocateFirstRoot(const AdaptiveIntegrator& integrator, const EventFunction& g,
                               const EventLocationOptions& options) {
-  if (options.Validate() != Status::kSolved) {
-    std::ostringstream msg;
-    msg << "EventLocationOptions: time_tolerance_s must be finite and > 0 (got " << options.time_tolerance_s
-        << "), max_iterations > 0 (got " << options.max_iterations << "), subintervals ≥ 1 (got "
-        << options.subintervals << ")";
-    throw std::invalid_argument(msg.str());
-  }
+  std::string why;
+  if (options.Validate(&why) != Status::kSolved) throw std::invalid_argument(why);
   if (!g) throw std::invalid_argument("LocateFirstRoot: empty event function g");
   if (!integrator.initialized() || !(integrator.t_now() > integrator.t_prev())) {
     throw std::invalid_argument("LocateFirstRoot: the integrator has not taken a step");

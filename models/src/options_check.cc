@@ -18,8 +18,9 @@ std::string OptionsCheck::Format(double value) {
 void OptionsCheck::Fail(std::string_view field, std::string_view rule, std::string_view got) {
   ok_ = false;
   if (why_ == nullptr) return;
-  why_->assign(type_);
-  why_->append(".").append(field).append(" must ").append(rule).append(", got ").append(got);
+  std::string text(type_);
+  text.append(".").append(field).append(" must ").append(rule).append(", got ").append(got);
+  *why_ = std::move(text);
 }
 
 OptionsCheck& OptionsCheck::Rule(bool ok, std::string_view field, std::string_view rule, std::string_view got) {
@@ -79,10 +80,13 @@ OptionsCheck& OptionsCheck::IntAtLeast(std::string_view field, long long value, 
   return *this;
 }
 
-OptionsCheck& OptionsCheck::Nested(std::string_view field, Status inner_status, std::string_view inner_why) {
+OptionsCheck& OptionsCheck::Nested(std::string_view field, Status inner_status, const std::string& inner_why) {
   if (!ok_ || inner_status == Status::kSolved) return *this;
   ok_ = false;
-  if (why_ != nullptr) why_->assign(type_).append(".").append(field).append(": ").append(inner_why);
+  if (why_ == nullptr) return *this;
+  std::string text(type_);  // built apart: inner_why may view *why_
+  text.append(".").append(field).append(": ").append(inner_why);
+  *why_ = std::move(text);
   return *this;
 }
 

@@ -4,14 +4,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "concord/models/options_check.h"
 #include "internal/odeint_backend.h"
 
 namespace concord::models {
 
-Status Rk4Options::Validate() const {
-  if (!std::isfinite(step_s) || step_s <= 0.0) return Status::kInvalidInput;
-  if (max_steps <= 0) return Status::kInvalidInput;
-  return Status::kSolved;
+Status Rk4Options::Validate(std::string* why) const {
+  return OptionsCheck("Rk4Options", why).Positive("step_s", step_s).IntAtLeast("max_steps", max_steps, 1).status();
 }
 
 struct Rk4Integrator::Impl {
@@ -26,12 +25,8 @@ Rk4Integrator::Rk4Integrator(int state_size, const Rk4Options& options) {
   if (state_size < 1) {
     throw std::invalid_argument("Rk4Integrator expects a state size ≥ 1, got " + std::to_string(state_size));
   }
-  if (options.Validate() != Status::kSolved) {
-    std::ostringstream msg;
-    msg << "Rk4Options: step_s must be finite and > 0 (got " << options.step_s << ") and max_steps > 0 (got "
-        << options.max_steps << ")";
-    throw std::invalid_argument(msg.str());
-  }
+  std::string why;
+  if (options.Validate(&why) != Status::kSolved) throw std::invalid_argument(why);
   impl_ = std::make_unique<Impl>(state_size, options);
 }
 

@@ -26,6 +26,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <string>
 
 #include "concord/models/ode.h"
 #include "concord/models/status.h"
@@ -65,8 +66,8 @@ struct AdaptiveIntegratorOptions {
   // otherwise its size must be the state size given to Initialize().
   Eigen::VectorXd error_weight;
 
-  // kInvalidInput with the rule broken; kSolved otherwise.
-  [[nodiscard]] Status Validate() const;
+  // kSolved, or kInvalidInput with *why naming the field, its value and the rule.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 class AdaptiveIntegrator {
@@ -141,7 +142,8 @@ struct EventLocationOptions {
   // when they are further apart than (t_now − t_prev)/subintervals.
   int subintervals = 4;
 
-  [[nodiscard]] Status Validate() const;
+  // kSolved, or kInvalidInput with *why naming the field, its value and the rule.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 struct EventLocation {

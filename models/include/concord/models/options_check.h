@@ -48,7 +48,9 @@ class OptionsCheck {
   OptionsCheck& Rule(bool ok, std::string_view field, std::string_view rule, double got);
   // A nested options struct (or any part with its own Validate): fails with
   // "<type>.<field>: <inner message>" when `inner_status` is not kSolved.
-  OptionsCheck& Nested(std::string_view field, Status inner_status, std::string_view inner_why);
+  // `inner_why` is a reference read when this runs, so a chain may fill it in an earlier
+  // argument: .Nested("sdp", sdp.Validate(&inner), inner).
+  OptionsCheck& Nested(std::string_view field, Status inner_status, const std::string& inner_why);
 
   bool ok() const { return ok_; }
   Status status() const { return ok_ ? Status::kSolved : Status::kInvalidInput; }

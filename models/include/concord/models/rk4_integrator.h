@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "concord/models/ode.h"
 #include "concord/models/status.h"
@@ -21,8 +22,9 @@ struct Rk4Options {
   // Integrate() stops with kIterationLimit / kMaxSteps beyond this many steps (> 0).
   long max_steps = 100'000'000;
 
-  // kInvalidInput when step_s is not finite and > 0 or max_steps ≤ 0.
-  [[nodiscard]] Status Validate() const;
+  // kInvalidInput when step_s is not finite and > 0 or max_steps ≤ 0, with
+  // *why naming the field, its value and the rule.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 class Rk4Integrator {

@@ -1,0 +1,36 @@
+#pragma once
+// One checker for the Validate(std::string* why) contract of every options
+// struct (docs/style.md items 6 and 16): kInvalidInput, and a message that
+// names the struct and the field and says what it got.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "concord/models/status.h"
+
+namespace concord::testing {
+
+template <class Options>
+::testing::AssertionResult RejectsNaming(const Options& options, const std::string& type, const std::string& field) {
+  std::string why;
+  const Status s = options.Validate(&why);
+  if (s != Status::kInvalidInput)
+    return ::testing::AssertionFailure() << type << " accepted, status " << StatusName(s)
+                                         << " (expected a rejection of " << field << ")";
+  if (why.find(type + "." + field) == std::string::npos)
+    return ::testing::AssertionFailure() << "message does not name " << type << "." << field << ": " << why;
+  if (why.find("got") == std::string::npos && why.find("= ") == std::string::npos)
+    return ::testing::AssertionFailure() << "message does not say the value: " << why;
+  return ::testing::AssertionSuccess() << why;
+}
+
+template <class Options>
+::testing::AssertionResult Accepts(const Options& options) {
+  std::string why;
+  const Status s = options.Validate(&why);
+  if (s == Status::kSolved) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "rejected: " << why;
+}
+
+}  // namespace concord::testing
