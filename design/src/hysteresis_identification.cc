@@ -8,6 +8,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "concord/models/options_check.h"
+#include "internal/validate_or_throw.h"
+
 namespace concord::design {
 namespace {
 
@@ -63,19 +66,17 @@ std::vector<double> SimulateBacklashHysteresis(const BacklashHysteresisParameter
 }
 
 Status HysteresisIdentificationOptions::Validate(std::string* why) const {
-  auto fail = [&](const std::string& m) {
-    if (why != nullptr) *why = "HysteresisIdentificationOptions." + m;
-    return Status::kInvalidInput;
-  };
-  if (!(std::isfinite(min_a) && min_a > 0.0)) return fail("min_a must be finite and > 0");
-  if (!(std::isfinite(initial.a) && initial.a >= min_a)) return fail("initial.a must be finite and >= min_a");
-  if (!(std::isfinite(initial.c) && std::isfinite(initial.H))) return fail("initial.c and initial.H must be finite");
-  if (std::isinf(initial.u0)) return fail("initial.u0 must be finite or NaN");
-  if (!(function_tolerance >= 0 && gradient_tolerance >= 0 && parameter_tolerance >= 0)) {
-    return fail("tolerances must be >= 0");
-  }
-  if (max_iterations <= 0) return fail("max_iterations must be > 0");
-  return Status::kSolved;
+  return models::OptionsCheck("HysteresisIdentificationOptions", why)
+      .Positive("min_a", min_a)
+      .AtLeast("initial.a", initial.a, min_a)
+      .Finite("initial.c", initial.c)
+      .Finite("initial.H", initial.H)
+      .Rule(!std::isinf(initial.u0), "initial.u0", "be finite or NaN (u(0) = the first logged u)", initial.u0)
+      .NonNegative("function_tolerance", function_tolerance)
+      .NonNegative("gradient_tolerance", gradient_tolerance)
+      .NonNegative("parameter_tolerance", parameter_tolerance)
+      .IntAtLeast("max_iterations", max_iterations, 1)
+      .status();
 }
 
 std::string HysteresisIdentificationResult::Summary() const {
@@ -92,8 +93,7 @@ HysteresisIdentificationResult IdentifyBacklashHysteresis(const Eigen::Ref<const
                                                           const Eigen::Ref<const Eigen::VectorXd>& omega,
                                                           const Eigen::Ref<const Eigen::VectorXd>& u,
                                                           const HysteresisIdentificationOptions& options) {
-  std::string why;
-  if (options.Validate(&why) != Status::kSolved) throw std::invalid_argument(why);
+  internal::ValidateOrThrow(options);
   const Eigen::Index m = t.size();
   if (omega.size() != m || u.size() != m) {
     throw std::invalid_argument("IdentifyBacklashHysteresis: expects t, omega, u of equal length, got " +

@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "concord/design/sdpa_format.h"
+#include "concord/models/options_check.h"
+#include "internal/validate_or_throw.h"
 
 namespace concord::design {
 namespace {
@@ -220,11 +222,8 @@ AffineMatrix SymmetricBlocks(const std::vector<std::vector<std::optional<AffineM
   return out;
 }
 
-void LmiOptions::Validate() const {
-  if (!(strict_margin >= 0.0) || !std::isfinite(strict_margin)) {
-    throw std::invalid_argument("LmiOptions.strict_margin = " + std::to_string(strict_margin) +
-                                ": expects a finite value ≥ 0");
-  }
+Status LmiOptions::Validate(std::string* why) const {
+  return models::OptionsCheck("LmiOptions", why).NonNegative("strict_margin", strict_margin).status();
 }
 
 const Eigen::MatrixXd& LmiSolution::Value(const std::string& name) const {
@@ -233,7 +232,7 @@ const Eigen::MatrixXd& LmiSolution::Value(const std::string& name) const {
   return it->second;
 }
 
-LmiProblem::LmiProblem(LmiOptions options) : options_(options) { options_.Validate(); }
+LmiProblem::LmiProblem(LmiOptions options) : options_(options) { internal::ValidateOrThrow(options_); }
 
 AffineMatrix LmiProblem::AddSymmetric(const std::string& name, Eigen::Index n) {
   if (n < 1) throw std::invalid_argument("LmiProblem::AddSymmetric('" + name + "') expects n ≥ 1");

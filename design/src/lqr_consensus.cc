@@ -4,14 +4,16 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "concord/models/options_check.h"
+
 namespace concord::design {
 
-Status LqrConsensusOptions::Validate(std::string* message) const {
-  if (!(coupling_gain_factor > 0.0) || !std::isfinite(coupling_gain_factor)) {
-    if (message) *message = "LqrConsensusOptions.coupling_gain_factor must be finite and > 0";
-    return Status::kInvalidInput;
-  }
-  return riccati.Validate(message);
+Status LqrConsensusOptions::Validate(std::string* why) const {
+  std::string inner;
+  return models::OptionsCheck("LqrConsensusOptions", why)
+      .Positive("coupling_gain_factor", coupling_gain_factor)
+      .Nested("riccati", riccati.Validate(&inner), inner)
+      .status();
 }
 
 std::string LqrConsensusResult::Summary() const {

@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "concord/models/options_check.h"
 #include "internal/lyapunov_solver.h"
 #include "internal/schur_reorder.h"
 
@@ -588,23 +589,20 @@ RiccatiResult Run(const char* who, const Eigen::Ref<const Mat>& A, const Eigen::
 
 }  // namespace
 
-Status RiccatiOptions::Validate(std::string* message) const {
-  auto fail = [&](const std::string& text) {
-    if (message) *message = "RiccatiOptions." + text;
-    return Status::kInvalidInput;
-  };
-  if (max_newton_iterations < 0) return fail("max_newton_iterations must be ≥ 0");
-  if (max_scaling_passes < 1) return fail("max_scaling_passes must be ≥ 1");
-  if (!(newton_step_tolerance >= 0.0)) return fail("newton_step_tolerance must be ≥ 0");
-  if (!(rel_residual_tolerance >= 0.0)) return fail("rel_residual_tolerance must be ≥ 0");
-  if (!(rel_residual_target >= 0.0)) return fail("rel_residual_target must be ≥ 0");
-  if (!(balance_first_ratio >= 1.0)) return fail("balance_first_ratio must be ≥ 1");
-  if (extended_precision_max_n < 0) return fail("extended_precision_max_n must be ≥ 0");
-  if (!(backward_error_tolerance >= 0.0)) return fail("backward_error_tolerance must be ≥ 0");
-  if (!(stability_tolerance >= 0.0 && stability_tolerance < 1.0)) return fail("stability_tolerance must be in [0, 1)");
-  if (!(symmetry_tolerance >= 0.0)) return fail("symmetry_tolerance must be ≥ 0");
-  if (!(singular_e_tolerance >= 0.0)) return fail("singular_e_tolerance must be ≥ 0");
-  return Status::kSolved;
+Status RiccatiOptions::Validate(std::string* why) const {
+  return models::OptionsCheck("RiccatiOptions", why)
+      .IntAtLeast("max_newton_iterations", max_newton_iterations, 0)
+      .IntAtLeast("max_scaling_passes", max_scaling_passes, 1)
+      .NonNegative("newton_step_tolerance", newton_step_tolerance)
+      .NonNegative("rel_residual_tolerance", rel_residual_tolerance)
+      .NonNegative("rel_residual_target", rel_residual_target)
+      .AtLeast("balance_first_ratio", balance_first_ratio, 1.0)
+      .IntAtLeast("extended_precision_max_n", extended_precision_max_n, 0)
+      .NonNegative("backward_error_tolerance", backward_error_tolerance)
+      .InRange("stability_tolerance", stability_tolerance, 0.0, true, 1.0, false)
+      .NonNegative("symmetry_tolerance", symmetry_tolerance)
+      .NonNegative("singular_e_tolerance", singular_e_tolerance)
+      .status();
 }
 
 std::string RiccatiResult::Summary() const {

@@ -10,9 +10,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "concord/models/options_check.h"
 #include "internal/dual_projection.h"
 #include "internal/ipopt_barrier.h"
 #include "internal/sdp_barrier.h"
+#include "internal/validate_or_throw.h"
 
 namespace concord::design {
 namespace {
@@ -334,40 +336,27 @@ void FillPoint(const SdpProblem& p, const Eigen::VectorXd& y, const Blocks& X, S
 
 }  // namespace
 
-void SdpSolverOptions::Validate() const {
-  auto positive = [](double v, const char* name) {
-    if (!(v > 0.0)) {
-      throw std::invalid_argument(std::string("SdpSolverOptions.") + name + " = " + std::to_string(v) +
-                                  ": expects a value > 0");
-    }
-  };
-  positive(target_feasibility, "target_feasibility");
-  positive(target_gap, "target_gap");
-  positive(optimal_tolerance, "optimal_tolerance");
-  positive(cone_tolerance, "cone_tolerance");
-  positive(inaccurate_tolerance, "inaccurate_tolerance");
-  if (!(centring_decrement > 0.0 && centring_decrement < 1.0)) {
-    throw std::invalid_argument("SdpSolverOptions.centring_decrement = " + std::to_string(centring_decrement) +
-                                ": expects a value in (0, 1)");
-  }
-  positive(trace_bound_factor, "trace_bound_factor");
-  positive(phase1_retry_trace_bound_factor, "phase1_retry_trace_bound_factor");
-  positive(infeasibility_tolerance, "infeasibility_tolerance");
-  positive(time_limit_s, "time_limit_s");
-  if (!(step_fraction > 0.0 && step_fraction < 1.0)) {
-    throw std::invalid_argument("SdpSolverOptions.step_fraction = " + std::to_string(step_fraction) +
-                                ": expects a value in (0, 1)");
-  }
-  if (!(min_mu_ratio > 0.0 && min_mu_ratio <= max_mu_ratio && max_mu_ratio < 1.0)) {
-    throw std::invalid_argument("SdpSolverOptions: expects 0 < min_mu_ratio ≤ max_mu_ratio < 1");
-  }
-  if (!(trace_bound_growth > 1.0) || !(trace_bound_max_factor >= trace_bound_factor)) {
-    throw std::invalid_argument(
-        "SdpSolverOptions: expects trace_bound_growth > 1 and trace_bound_max_factor ≥ trace_bound_factor");
-  }
-  if (max_centring_iterations < 1 || max_outer_iterations < 1 || max_newton_iterations < 1) {
-    throw std::invalid_argument("SdpSolverOptions: iteration limits must be ≥ 1");
-  }
+Status SdpSolverOptions::Validate(std::string* why) const {
+  return models::OptionsCheck("SdpSolverOptions", why)
+      .Positive("target_feasibility", target_feasibility)
+      .Positive("target_gap", target_gap)
+      .Positive("optimal_tolerance", optimal_tolerance)
+      .Positive("cone_tolerance", cone_tolerance)
+      .Positive("inaccurate_tolerance", inaccurate_tolerance)
+      .InRange("centring_decrement", centring_decrement, 0.0, false, 1.0, false)
+      .Positive("trace_bound_factor", trace_bound_factor)
+      .Positive("phase1_retry_trace_bound_factor", phase1_retry_trace_bound_factor)
+      .Positive("infeasibility_tolerance", infeasibility_tolerance)
+      .PositiveOrInfinity("time_limit_s", time_limit_s)
+      .InRange("step_fraction", step_fraction, 0.0, false, 1.0, false)
+      .InRange("max_mu_ratio", max_mu_ratio, 0.0, false, 1.0, false)
+      .InRange("min_mu_ratio", min_mu_ratio, 0.0, false, max_mu_ratio, true)
+      .AtLeast("trace_bound_growth", trace_bound_growth, 1.0, /*strict=*/true)
+      .AtLeast("trace_bound_max_factor", trace_bound_max_factor, trace_bound_factor)
+      .IntAtLeast("max_centring_iterations", max_centring_iterations, 1)
+      .IntAtLeast("max_outer_iterations", max_outer_iterations, 1)
+      .IntAtLeast("max_newton_iterations", max_newton_iterations, 1)
+      .status();
 }
 
 std::string SdpResult::Summary() const {
@@ -431,7 +420,7 @@ bool FindRecessionDirection(const SdpProblem& problem, const SdpSolverOptions& o
 
 SdpResult SolveSdp(const SdpProblem& problem, const SdpSolverOptions& options) {
   problem.Validate();
-  options.Validate();
+  internal::ValidateOrThrow(options);
   return SolveSdpImpl(problem, options, true);
 }
 

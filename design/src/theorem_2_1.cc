@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include "concord/design/sdpa_format.h"
+#include "concord/models/options_check.h"
+#include "internal/validate_or_throw.h"
 
 namespace concord::design {
 namespace {
@@ -27,11 +29,12 @@ Eigen::MatrixXd PseudoInverseM(const Eigen::Ref<const Eigen::MatrixXd>& B) {
   return llt.solve(B.transpose());  // (BᵀB)⁻¹Bᵀ
 }
 
-void Theorem21Options::Validate() const {
-  if (!(strict_margin >= 0.0) || !std::isfinite(strict_margin))
-    throw std::invalid_argument("Theorem21Options.strict_margin must be finite and ≥ 0, got " +
-                                std::to_string(strict_margin));
-  sdp.Validate();
+Status Theorem21Options::Validate(std::string* why) const {
+  std::string inner;
+  return models::OptionsCheck("Theorem21Options", why)
+      .NonNegative("strict_margin", strict_margin)
+      .Nested("sdp", sdp.Validate(&inner), inner)
+      .status();
 }
 
 namespace {
@@ -42,7 +45,7 @@ bool DropsEventRow(const Theorem21Data& data, const Theorem21Options& options) {
 
 LmiProblem BuildLmi219(const Theorem21Data& data, const Theorem21Options& options) {
   data.Validate();
-  options.Validate();
+  internal::ValidateOrThrow(options);
   const int n = data.n(), m = data.m(), p = data.p();
   const bool drop_e = DropsEventRow(data, options);
   LmiProblem lmi(LmiOptions{options.strict_margin});

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "internal/validate_or_throw.h"
+
 namespace concord::design {
 namespace {
 
@@ -58,7 +60,7 @@ std::vector<std::vector<Opt>> AnalysisRows(const Theorem21Data& data, const Eige
 LmiProblem BuildAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
                             const Theorem21Options& options) {
   CheckGain(data, K);
-  options.Validate();
+  internal::ValidateOrThrow(options);
   const int n = data.n();
   const bool drop_e = DropE(data, options);
   LmiProblem lmi(LmiOptions{options.strict_margin});

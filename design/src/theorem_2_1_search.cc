@@ -8,6 +8,9 @@
 #include <functional>
 #include <stdexcept>
 
+#include "concord/models/options_check.h"
+#include "internal/validate_or_throw.h"
+
 namespace concord::design {
 namespace {
 
@@ -21,6 +24,7 @@ struct Probe {
 
 ParameterSearchResult Bisect(const std::function<Probe(double)>& probe, const ParameterSearchOptions& o,
                              bool grow_upper, const std::string& condition) {
+  internal::ValidateOrThrow(o);
   ParameterSearchResult r;
   r.condition = condition;
   auto take = [&](double x, const Probe& p) {
@@ -154,19 +158,32 @@ Eigen::MatrixXd SpectralRadiusStartGain(const Theorem21Data& data, int max_evalu
   return Eigen::Map<const Eigen::MatrixXd>(x.data(), data.m(), data.n());
 }
 
-void GainSearchOptions::Validate() const {
-  lmi.Validate();
-  if (max_evaluations < 1)
-    throw std::invalid_argument("GainSearchOptions.max_evaluations must be ≥ 1, got " +
-                                std::to_string(max_evaluations));
-  if (!(xtol_abs > 0.0) || !(initial_step > 0.0))
-    throw std::invalid_argument("GainSearchOptions.xtol_abs and initial_step must be > 0");
+Status GainSearchOptions::Validate(std::string* why) const {
+  std::string inner;
+  return models::OptionsCheck("GainSearchOptions", why)
+      .Nested("lmi", lmi.Validate(&inner), inner)
+      .IntAtLeast("max_evaluations", max_evaluations, 1)
+      .Positive("xtol_abs", xtol_abs)
+      .Positive("initial_step", initial_step)
+      .status();
+}
+
+Status ParameterSearchOptions::Validate(std::string* why) const {
+  std::string inner;
+  return models::OptionsCheck("ParameterSearchOptions", why)
+      .Nested("lmi", lmi.Validate(&inner), inner)
+      .NonNegative("lower", lower)
+      .AtLeast("upper", upper, lower, /*strict=*/true)
+      .AtLeast("upper_max", upper_max, upper)
+      .Positive("tolerance", tolerance)
+      .IntAtLeast("max_probes", max_probes, 1)
+      .status();
 }
 
 GainSearchResult SearchTheorem21Gain(const Theorem21Data& data, const std::vector<Eigen::MatrixXd>& starts,
                                      const GainSearchOptions& options) {
   data.Validate();
-  options.Validate();
+  internal::ValidateOrThrow(options);
   if (starts.empty()) throw std::invalid_argument("SearchTheorem21Gain: no start gain given");
   GainSearchResult r;
   SearchContext ctx{&data, &options, data.m(), data.n(), 0, &r};

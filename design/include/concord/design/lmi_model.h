@@ -107,7 +107,10 @@ struct LmiOptions {
   // Strictness margin of ≺ and ≻ (absolute, in the units of the
   // expression): expr ≻ 0 is imposed as λ_min(expr) ≥ strict_margin.
   double strict_margin = 1e-8;
-  void Validate() const;  // throws std::invalid_argument when strict_margin < 0 or not finite
+  // kSolved, or kInvalidInput with *why naming the field, its value and the
+  // rule (strict_margin finite and ≥ 0). LmiProblem's constructor throws
+  // std::invalid_argument with that message.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 struct LmiVariableInfo {

@@ -27,7 +27,8 @@ struct LqrConsensusOptions {
   double coupling_gain_factor = 1.0;
   RiccatiOptions riccati;
 
-  [[nodiscard]] Status Validate(std::string* message = nullptr) const;
+  // kSolved, or kInvalidInput with *why naming the field, its value and the rule.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 struct LqrConsensusResult {

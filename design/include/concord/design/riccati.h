@@ -92,8 +92,8 @@ struct RiccatiOptions {
   // its LU factorisation is ≤ this.
   double singular_e_tolerance = 1e-14;
 
-  // kSolved, or kInvalidInput with `message` naming the field and the rule.
-  [[nodiscard]] Status Validate(std::string* message = nullptr) const;
+  // kSolved, or kInvalidInput with *why naming the field, its value and the rule.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 struct RiccatiResult {

@@ -115,8 +115,9 @@ struct SdpSolverOptions {
   // Relative residual allowed in an infeasibility certificate (see above).
   double infeasibility_tolerance = 1e-8;
 
-  // Throws std::invalid_argument naming the field when a value is out of range.
-  void Validate() const;
+  // kSolved, or kInvalidInput with *why naming the field, its value and the
+  // rule. SolveSdp() throws std::invalid_argument with that message.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 struct SdpResult {

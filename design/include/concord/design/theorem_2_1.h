@@ -67,7 +67,10 @@ struct Theorem21Options {
   // trigger at ε = 0). false: solve (2.19) exactly as printed.
   bool drop_event_row_at_zero_epsilon = true;
   SdpSolverOptions sdp;
-  void Validate() const;  // throws std::invalid_argument
+  // kSolved, or kInvalidInput with *why naming the field, its value and the
+  // rule (strict_margin finite and ≥ 0, sdp valid). The entry points taking
+  // these options throw std::invalid_argument with that message.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 struct Lmi219Result {

@@ -28,7 +28,9 @@ struct GainSearchOptions {
   int max_evaluations = 120;   // objective evaluations of the NLopt run (each one or two SDP solves)
   double xtol_abs = 1e-3;      // stop when a step changes every entry of K by less than this (absolute)
   double initial_step = 0.25;  // first simplex step per entry, relative: step · max(1, |K_ij|)
-  void Validate() const;       // throws std::invalid_argument
+  // kSolved, or kInvalidInput with *why naming the field, its value and the
+  // rule. SearchTheorem21Gain() throws std::invalid_argument with that message.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 struct GainSearchResult {
@@ -60,6 +62,11 @@ struct ParameterSearchOptions {
   double upper_max = 64.0;  // τ_M only
   double tolerance = 1e-3;  // stop when upper − lower ≤ tolerance · max(1, lower)
   int max_probes = 30;
+  // kSolved, or kInvalidInput with *why naming the field, its value and the
+  // rule: lower finite and ≥ 0, upper finite and > lower, upper_max ≥ upper,
+  // tolerance finite and > 0, max_probes ≥ 1, lmi valid. The searches below
+  // throw std::invalid_argument with that message.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 struct ParameterSearchResult {
