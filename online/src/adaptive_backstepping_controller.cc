@@ -5,6 +5,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "concord/models/options_check.h"
+
 namespace concord::online {
 namespace {
 
@@ -261,10 +263,12 @@ Status AdaptiveBacksteppingOptions::Validate(std::string* message) const {
   if (static_cast<int>(k.size()) != order) {
     return fail("k must hold order = " + std::to_string(order) + " gains, got " + std::to_string(k.size()));
   }
-  for (double kq : k) {
-    if (!(std::isfinite(kq) && kq > 0.0)) return fail("k: every gain must be finite and > 0");
+  for (std::size_t q = 0; q < k.size(); ++q) {
+    if (!(std::isfinite(k[q]) && k[q] > 0.0))
+      return fail("k[" + std::to_string(q) + "] must be finite and > 0, got " + models::OptionsCheck::Format(k[q]));
   }
-  if (!(b_sign == 1.0 || b_sign == -1.0)) return fail("b_sign must be +1 or -1");
+  if (!(b_sign == 1.0 || b_sign == -1.0))
+    return fail("b_sign must be +1 or -1, got " + models::OptionsCheck::Format(b_sign));
   const std::pair<const char*, double> positive[] = {{"gamma_theta", gamma_theta},
                                                      {"gamma_neighbour", gamma_neighbour},
                                                      {"gamma_psi", gamma_psi},
@@ -272,18 +276,24 @@ Status AdaptiveBacksteppingOptions::Validate(std::string* message) const {
                                                      {"zeta", zeta},
                                                      {"eta_initial", eta_initial}};
   for (const auto& [name, value] : positive) {
-    if (!(std::isfinite(value) && value > 0.0)) return fail(std::string(name) + " must be finite and > 0");
+    if (!(std::isfinite(value) && value > 0.0))
+      return fail(std::string(name) + " must be finite and > 0, got " + models::OptionsCheck::Format(value));
   }
-  if (!(std::isfinite(eta_decay_per_s) && eta_decay_per_s >= 0.0)) return fail("eta_decay_per_s must be >= 0");
-  const char* why = nullptr;
-  if (trigger.Validate(&why) != Status::kSolved) return fail(std::string("trigger: ") + why);
-  for (double t : theta_hat0) {
-    if (!std::isfinite(t)) return fail("theta_hat0 must be finite");
+  if (!(std::isfinite(eta_decay_per_s) && eta_decay_per_s >= 0.0))
+    return fail("eta_decay_per_s must be finite and ≥ 0, got " + models::OptionsCheck::Format(eta_decay_per_s));
+  std::string why;
+  if (trigger.Validate(&why) != Status::kSolved) return fail("trigger: " + why);
+  for (std::size_t q = 0; q < theta_hat0.size(); ++q) {
+    if (!std::isfinite(theta_hat0[q]))
+      return fail("theta_hat0[" + std::to_string(q) + "] must be finite, got " +
+                  models::OptionsCheck::Format(theta_hat0[q]));
   }
-  if (!(std::isfinite(psi_hat0) && std::isfinite(d_hat0) && std::isfinite(p_hat0))) {
-    return fail("psi_hat0, d_hat0, p_hat0 must be finite");
+  const std::pair<const char*, double> finite[] = {{"psi_hat0", psi_hat0}, {"d_hat0", d_hat0}, {"p_hat0", p_hat0}};
+  for (const auto& [name, value] : finite) {
+    if (!std::isfinite(value))
+      return fail(std::string(name) + " must be finite, got " + models::OptionsCheck::Format(value));
   }
-  if (std::isinf(z0)) return fail("z0 must be finite or NaN (= y_i(0))");
+  if (std::isinf(z0)) return fail("z0 must be finite or NaN (= y_i(0)), got " + models::OptionsCheck::Format(z0));
   return Status::kSolved;
 }
 

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "concord/models/options_check.h"
 #include "concord/online/adaptive_backstepping_closed_loop.h"
 
 namespace concord::online {
@@ -33,19 +34,17 @@ std::shared_ptr<const models::StrictFeedbackPlant> MakeStrictFeedbackPlant(
 }
 
 Status AdaptiveBacksteppingNetworkOptions::Validate(std::string* why) const {
-  auto fail = [&](const char* m) {
-    if (why != nullptr) *why = std::string("AdaptiveBacksteppingNetworkOptions.") + m;
-    return Status::kInvalidInput;
-  };
-  auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
-  if (!pos(horizon_s)) return fail("horizon_s must be finite and > 0");
-  if (!pos(record_period_s)) return fail("record_period_s must be finite and > 0");
-  if (!pos(periodic_sample_period_s)) return fail("periodic_sample_period_s must be finite and > 0");
-  if (!pos(relative_tolerance) || !pos(absolute_tolerance)) return fail("tolerances must be finite and > 0");
-  if (!pos(max_step_s)) return fail("max_step_s must be finite and > 0");
-  if (!pos(event_time_tolerance_s)) return fail("event_time_tolerance_s must be finite and > 0");
-  if (max_events <= 0 || max_steps <= 0) return fail("max_events and max_steps must be > 0");
-  return Status::kSolved;
+  return models::OptionsCheck("AdaptiveBacksteppingNetworkOptions", why)
+      .Positive("horizon_s", horizon_s)
+      .Positive("record_period_s", record_period_s)
+      .Positive("periodic_sample_period_s", periodic_sample_period_s)
+      .Positive("relative_tolerance", relative_tolerance)
+      .Positive("absolute_tolerance", absolute_tolerance)
+      .Positive("max_step_s", max_step_s)
+      .Positive("event_time_tolerance_s", event_time_tolerance_s)
+      .IntAtLeast("max_events", max_events, 1)
+      .IntAtLeast("max_steps", max_steps, 1)
+      .status();
 }
 
 std::string AdaptiveBacksteppingNetworkResult::Summary() const {

@@ -2,21 +2,17 @@
 
 #include <cmath>
 
+#include "concord/models/options_check.h"
+
 namespace concord::online {
 
-Status EventTriggerOptions::Validate(const char** why) const {
-  const char* reason = nullptr;
-  if (!(std::isfinite(relative_threshold) && relative_threshold >= 0.0 && relative_threshold < 1.0)) {
-    reason = "EventTriggerOptions.relative_threshold must satisfy 0 <= delta < 1";
-  } else if (!(std::isfinite(absolute_threshold) && absolute_threshold > 0.0)) {
-    reason = "EventTriggerOptions.absolute_threshold must be finite and > 0";
-  } else if (!(std::isfinite(decay_rate_per_s) && decay_rate_per_s >= 0.0)) {
-    reason = "EventTriggerOptions.decay_rate_per_s must be finite and >= 0";
-  } else if (!(std::isfinite(min_dwell_s) && min_dwell_s >= 0.0)) {
-    reason = "EventTriggerOptions.min_dwell_s must be finite and >= 0";
-  }
-  if (why != nullptr) *why = reason;
-  return reason == nullptr ? Status::kSolved : Status::kInvalidInput;
+Status EventTriggerOptions::Validate(std::string* why) const {
+  return models::OptionsCheck("EventTriggerOptions", why)
+      .InRange("relative_threshold", relative_threshold, 0.0, true, 1.0, false)
+      .Positive("absolute_threshold", absolute_threshold)
+      .NonNegative("decay_rate_per_s", decay_rate_per_s)
+      .NonNegative("min_dwell_s", min_dwell_s)
+      .status();
 }
 
 double EventTriggerFunction(const EventTriggerOptions& options, double t, double v, double w) {

@@ -4,34 +4,33 @@
 #include <cmath>
 #include <limits>
 
+#include "concord/models/options_check.h"
+
 namespace concord::online {
+
+Status IsmcEventTriggerOptions::Validate(std::string* why) const {
+  models::OptionsCheck check("IsmcEventTriggerOptions", why);
+  const Eigen::Index n = Psi.rows();
+  check
+      .Rule(n > 0 && Psi.cols() == n, "Psi", "be a non-empty square matrix",
+            std::to_string(n) + "×" + std::to_string(Psi.cols()))
+      .Rule(Psi.allFinite(), "Psi", "be finite", "a non-finite entry");
+  if (check.ok()) {
+    const double asym = (Psi - Psi.transpose()).cwiseAbs().maxCoeff();
+    check.Rule(asym <= 1e-12 * std::max(1.0, Psi.cwiseAbs().maxCoeff()), "Psi", "be symmetric",
+               "max |Ψ − Ψᵀ| = " + models::OptionsCheck::Format(asym));
+  }
+  if (check.ok()) {
+    check.Rule(Eigen::LLT<Eigen::MatrixXd>(Psi).info() == Eigen::Success, "Psi", "be positive definite",
+               "a failed Cholesky factorisation");
+  }
+  return check.InRange("epsilon", epsilon, 0.0, true, 1.0, false).status();
+}
 
 Status IsmcEventTrigger::Setup(const IsmcEventTriggerOptions& options) {
   set_up_ = false;
+  if (options.Validate(&message_) != Status::kSolved) return Status::kInvalidInput;
   const Eigen::Index n = options.Psi.rows();
-  if (n == 0 || options.Psi.cols() != n) {
-    message_ = "IsmcEventTriggerOptions.Psi: expects a non-empty square matrix, got " + std::to_string(n) + "×" +
-               std::to_string(options.Psi.cols());
-    return Status::kInvalidInput;
-  }
-  if (!options.Psi.allFinite()) {
-    message_ = "IsmcEventTriggerOptions.Psi: has a non-finite entry";
-    return Status::kInvalidInput;
-  }
-  const double asym = (options.Psi - options.Psi.transpose()).cwiseAbs().maxCoeff();
-  if (asym > 1e-12 * std::max(1.0, options.Psi.cwiseAbs().maxCoeff())) {
-    message_ = "IsmcEventTriggerOptions.Psi: must be symmetric, max |Ψ − Ψᵀ| = " + std::to_string(asym);
-    return Status::kInvalidInput;
-  }
-  Eigen::LLT<Eigen::MatrixXd> llt(options.Psi);
-  if (llt.info() != Eigen::Success) {
-    message_ = "IsmcEventTriggerOptions.Psi: must be positive definite (Cholesky failed)";
-    return Status::kInvalidInput;
-  }
-  if (!std::isfinite(options.epsilon) || options.epsilon < 0.0 || options.epsilon >= 1.0) {
-    message_ = "IsmcEventTriggerOptions.epsilon: must satisfy 0 ≤ ε < 1, got " + std::to_string(options.epsilon);
-    return Status::kInvalidInput;
-  }
   options_ = options;
   held_ = Eigen::VectorXd::Zero(n);
   e_ = Eigen::VectorXd::Zero(n);

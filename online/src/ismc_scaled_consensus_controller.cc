@@ -9,14 +9,35 @@ namespace {
 
 std::string Size(const Eigen::MatrixXd& X) { return std::to_string(X.rows()) + "×" + std::to_string(X.cols()); }
 
+// The parts of the options that the sliding surface and the trigger check.
+IntegralSlidingSurfaceOptions SurfaceOptions(const IsmcScaledConsensusOptions& o) {
+  IntegralSlidingSurfaceOptions so;
+  so.A = o.model.A;
+  so.A_d = o.model.A_d;
+  so.B = o.model.B;
+  so.M = o.M;
+  so.K = o.K;
+  so.update = o.surface_update;
+  so.mb_identity_tolerance = o.mb_identity_tolerance;
+  return so;
+}
+
+IsmcEventTriggerOptions TriggerOptions(const IsmcScaledConsensusOptions& o) {
+  IsmcEventTriggerOptions to;
+  to.Psi = o.Psi;
+  to.epsilon = o.epsilon;
+  to.periodic = o.periodic;
+  return to;
+}
+
 }  // namespace
 
-Status IsmcScaledConsensusController::Setup(const IsmcScaledConsensusOptions& o) {
-  MarkSetUp(false);
+Status IsmcScaledConsensusOptions::Validate(std::string* why) const {
+  const IsmcScaledConsensusOptions& o = *this;
   const Eigen::Index n = o.model.A.rows();
   const Eigen::Index m = o.model.B.cols();
-  const auto fail = [this](std::string why) {
-    message_ = "IsmcScaledConsensusOptions." + why;
+  const auto fail = [why](std::string text) {
+    if (why != nullptr) *why = "IsmcScaledConsensusOptions." + text;
     return Status::kInvalidInput;
   };
   if (n == 0 || o.model.A.cols() != n)
@@ -42,25 +63,19 @@ Status IsmcScaledConsensusController::Setup(const IsmcScaledConsensusOptions& o)
                 std::to_string(o.agent_index));
   }
   if (o.max_delay_steps < 0) return fail("max_delay_steps: must be ≥ 0, got " + std::to_string(o.max_delay_steps));
+  std::string inner;
+  if (SurfaceOptions(o).Validate(&inner) != Status::kSolved) return fail("model/M/K: " + inner);
+  if (TriggerOptions(o).Validate(&inner) != Status::kSolved) return fail("Psi/epsilon: " + inner);
+  return Status::kSolved;
+}
 
-  IntegralSlidingSurfaceOptions so;
-  so.A = o.model.A;
-  so.A_d = o.model.A_d;
-  so.B = o.model.B;
-  so.M = o.M;
-  so.K = o.K;
-  so.update = o.surface_update;
-  so.mb_identity_tolerance = o.mb_identity_tolerance;
-  if (surface_.Setup(so) != Status::kSolved) {
-    message_ = "IsmcScaledConsensusOptions: " + surface_.message();
-    return Status::kInvalidInput;
-  }
-  IsmcEventTriggerOptions to;
-  to.Psi = o.Psi;
-  to.epsilon = o.epsilon;
-  to.periodic = o.periodic;
-  if (trigger_.Setup(to) != Status::kSolved) {
-    message_ = "IsmcScaledConsensusOptions: " + trigger_.message();
+Status IsmcScaledConsensusController::Setup(const IsmcScaledConsensusOptions& o) {
+  MarkSetUp(false);
+  if (o.Validate(&message_) != Status::kSolved) return Status::kInvalidInput;
+  const Eigen::Index n = o.model.A.rows();
+  const Eigen::Index m = o.model.B.cols();
+  if (surface_.Setup(SurfaceOptions(o)) != Status::kSolved || trigger_.Setup(TriggerOptions(o)) != Status::kSolved) {
+    message_ = "IsmcScaledConsensusOptions: " + surface_.message() + trigger_.message();  // not reached: validated
     return Status::kInvalidInput;
   }
   const Eigen::MatrixXd MD = o.M * o.model.D;

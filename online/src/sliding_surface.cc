@@ -1,5 +1,7 @@
 #include "concord/online/sliding_surface.h"
 
+#include "concord/models/options_check.h"
+
 namespace concord::online {
 namespace {
 
@@ -21,29 +23,40 @@ bool CheckMatrix(const char* name, const Eigen::MatrixXd& X, Eigen::Index rows, 
 
 }  // namespace
 
+Status IntegralSlidingSurfaceOptions::Validate(std::string* why) const {
+  const Eigen::Index n = A.rows();
+  const Eigen::Index m = B.cols();
+  auto fail = [&](std::string text) {
+    if (why != nullptr) *why = std::move(text);
+    return Status::kInvalidInput;
+  };
+  if (n == 0 || m == 0) {
+    return fail("IntegralSlidingSurfaceOptions.A/B: expects n ≥ 1 and m ≥ 1, got A " + Size(A) + ", B " + Size(B));
+  }
+  std::string message;
+  if (!CheckMatrix("A", A, n, n, &message) || !CheckMatrix("A_d", A_d, n, n, &message) ||
+      !CheckMatrix("B", B, n, m, &message) || !CheckMatrix("M", M, m, n, &message) ||
+      !CheckMatrix("K", K, m, n, &message)) {
+    return fail(message);
+  }
+  if (!(mb_identity_tolerance >= 0.0)) {
+    return fail("IntegralSlidingSurfaceOptions.mb_identity_tolerance must be ≥ 0, got " +
+                models::OptionsCheck::Format(mb_identity_tolerance));
+  }
+  const double mb_err = (M * B - Eigen::MatrixXd::Identity(m, m)).cwiseAbs().maxCoeff();
+  if (!(mb_err <= mb_identity_tolerance)) {
+    return fail("IntegralSlidingSurfaceOptions.M must satisfy M B = I to mb_identity_tolerance = " +
+                models::OptionsCheck::Format(mb_identity_tolerance) +
+                ", got max |M B − I| = " + models::OptionsCheck::Format(mb_err));
+  }
+  return Status::kSolved;
+}
+
 Status IntegralSlidingSurface::Setup(const IntegralSlidingSurfaceOptions& o) {
   set_up_ = false;
-  const Eigen::Index n = o.A.rows();
+  if (o.Validate(&message_) != Status::kSolved) return Status::kInvalidInput;
   const Eigen::Index m = o.B.cols();
-  if (n == 0 || m == 0) {
-    message_ = "IntegralSlidingSurfaceOptions: expects n ≥ 1 and m ≥ 1, got A " + Size(o.A) + ", B " + Size(o.B);
-    return Status::kInvalidInput;
-  }
-  if (!CheckMatrix("A", o.A, n, n, &message_) || !CheckMatrix("A_d", o.A_d, n, n, &message_) ||
-      !CheckMatrix("B", o.B, n, m, &message_) || !CheckMatrix("M", o.M, m, n, &message_) ||
-      !CheckMatrix("K", o.K, m, n, &message_)) {
-    return Status::kInvalidInput;
-  }
-  if (!(o.mb_identity_tolerance >= 0.0)) {
-    message_ = "IntegralSlidingSurfaceOptions.mb_identity_tolerance: must be ≥ 0";
-    return Status::kInvalidInput;
-  }
   const Eigen::MatrixXd MB = o.M * o.B;
-  const double mb_err = (MB - Eigen::MatrixXd::Identity(m, m)).cwiseAbs().maxCoeff();
-  if (mb_err > o.mb_identity_tolerance) {
-    message_ = "IntegralSlidingSurfaceOptions.M: must satisfy M B = I, max |M B − I| = " + std::to_string(mb_err);
-    return Status::kInvalidInput;
-  }
   update_ = o.update;
   M_ = o.M;
   MA_minus_M_ = o.M * o.A - o.M;

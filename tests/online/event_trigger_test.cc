@@ -71,7 +71,7 @@ TEST(EventTrigger, DwellTimeSuppressesEarlyEvents) {
 
 TEST(EventTrigger, ValidateNamesTheField) {
   EventTriggerOptions o;
-  const char* why = nullptr;
+  std::string why;
   EXPECT_EQ(o.Validate(&why), Status::kSolved);
   o.absolute_threshold = 0.0;
   EXPECT_EQ(o.Validate(&why), Status::kInvalidInput);

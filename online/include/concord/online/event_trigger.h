@@ -33,8 +33,9 @@ struct EventTriggerOptions {
   // An event is suppressed while t − t_k < min_dwell_s (s, ≥ 0; 0 = no dwell).
   double min_dwell_s = 0.0;
 
-  // kInvalidInput when a field breaks its rule (message in *why when given).
-  [[nodiscard]] Status Validate(const char** why = nullptr) const;
+  // kInvalidInput when a field breaks its rule, with *why (when given)
+  // naming the field, its value and the rule.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 // f_i(ε, w, t) = |v − w| − δ|w| − μ e^{−α t}  (3.29); an event is due when ≥ 0.

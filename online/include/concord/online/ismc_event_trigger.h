@@ -32,6 +32,9 @@ struct IsmcEventTriggerOptions {
   double epsilon = 0.0;
   // true: transmit at every step (time-triggered comparison, Figs. 2.5–2.6).
   bool periodic = false;
+
+  // kSolved, or kInvalidInput with *why naming the field, its value and the rule.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 class IsmcEventTrigger {

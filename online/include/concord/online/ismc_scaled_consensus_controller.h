@@ -72,6 +72,10 @@ struct IsmcScaledConsensusOptions {
   SlidingSurfaceUpdate surface_update = SlidingSurfaceUpdate::kEveryStep;
   bool periodic = false;                // transmit every step (Figs. 2.5–2.6) instead of (2.10)
   double mb_identity_tolerance = 1e-9;  // max |(M B − I)_ij| accepted
+
+  // kSolved, or kInvalidInput with *why naming the field, its value (size)
+  // and the rule, including those of the sliding surface and the trigger.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 class IsmcScaledConsensusController final : public AgentController {

@@ -46,6 +46,11 @@ struct IntegralSlidingSurfaceOptions {
   SlidingSurfaceUpdate update = SlidingSurfaceUpdate::kEveryStep;
   // Setup() rejects M when max |(M B − I)_ij| exceeds this (dimensionless).
   double mb_identity_tolerance = 1e-9;
+
+  // kSolved, or kInvalidInput with *why naming the field, its value (size)
+  // and the rule: sizes consistent with n = A.rows() ≥ 1, m = B.cols() ≥ 1,
+  // finite entries, mb_identity_tolerance ≥ 0, max |M B − I| ≤ it.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 class IntegralSlidingSurface {
