@@ -81,13 +81,11 @@ TEST(OptionsValidate, AdaptiveIntegratorOptions) {
 }
 
 TEST(OptionsValidate, EventLocationOptions) {
-  EXPECT_TRUE(Accepts(EventLocationOptions{}));
-  EventLocationOptions o;
-  o.subintervals = 0;
-  EXPECT_TRUE(RejectsNaming(o, "EventLocationOptions", "subintervals"));
-  o = {};
-  o.time_tolerance_s = std::nan("");
-  EXPECT_TRUE(RejectsNaming(o, "EventLocationOptions", "time_tolerance_s"));
+  using concord::testing::DefaultsPassAndBreaking;
+  EXPECT_TRUE(DefaultsPassAndBreaking<EventLocationOptions>([](auto& o) { o.subintervals = 0; }, "EventLocationOptions",
+                                                            "subintervals"));
+  EXPECT_TRUE(DefaultsPassAndBreaking<EventLocationOptions>([](auto& o) { o.time_tolerance_s = std::nan(""); },
+                                                            "EventLocationOptions", "time_tolerance_s"));
 }
 
 }  // namespace

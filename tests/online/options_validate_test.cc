@@ -86,16 +86,6 @@ TEST(OptionsValidate, ZbfQpOptions) {
   EXPECT_NE(ctrl.message().find("ZbfQpOptions.alpha"), std::string::npos) << ctrl.message();
 }
 
-TEST(OptionsValidate, DenseQp2dOptions) {
-  EXPECT_TRUE(Accepts(DenseQp2dOptions{}));
-  DenseQp2dOptions o;
-  o.parallel_tolerance = std::nan("");
-  EXPECT_TRUE(RejectsNaming(o, "DenseQp2dOptions", "parallel_tolerance"));
-  o = {};
-  o.fallback_max_bisections = -1;
-  EXPECT_TRUE(RejectsNaming(o, "DenseQp2dOptions", "fallback_max_bisections"));
-}
-
 TEST(OptionsValidate, SparseQpOptions) {
   EXPECT_TRUE(Accepts(SparseQpOptions{}));
   SparseQpOptions o;
@@ -133,13 +123,6 @@ TEST(OptionsValidate, PairwiseProjectionOptions) {
   const std::vector<Eigen::Vector2d> nominal(1, Eigen::Vector2d::Zero());
   std::vector<Eigen::Vector2d> u(1);
   EXPECT_EQ(proj.Solve(nominal, {}, u).status, Status::kInvalidInput);  // not set up
-}
-
-TEST(OptionsValidate, EventTriggerOptions) {
-  EXPECT_TRUE(Accepts(EventTriggerOptions{}));
-  EventTriggerOptions o;
-  o.decay_rate_per_s = -1.0;
-  EXPECT_TRUE(RejectsNaming(o, "EventTriggerOptions", "decay_rate_per_s"));
 }
 
 TEST(OptionsValidate, IsmcEventTriggerOptions) {
@@ -210,59 +193,34 @@ TEST(OptionsValidate, AdaptiveBacksteppingOptions) {
   EXPECT_TRUE(RejectsNaming(o, "AdaptiveBacksteppingOptions", "trigger: EventTriggerOptions.absolute_threshold"));
 }
 
-TEST(OptionsValidate, AdaptiveBacksteppingNetworkOptions) {
-  EXPECT_TRUE(Accepts(AdaptiveBacksteppingNetworkOptions{}));
-  AdaptiveBacksteppingNetworkOptions o;
-  o.max_step_s = 0.0;
-  EXPECT_TRUE(RejectsNaming(o, "AdaptiveBacksteppingNetworkOptions", "max_step_s"));
-}
-
-TEST(OptionsValidate, NussbaumGainOptions) {
-  EXPECT_TRUE(Accepts(NussbaumGainOptions{}));
-  NussbaumGainOptions o;
-  o.max_initial_envelope = -1.0;
-  EXPECT_TRUE(RejectsNaming(o, "NussbaumGainOptions", "max_initial_envelope"));
-}
-
-TEST(OptionsValidate, NussbaumMimoControllerOptions) {
-  NussbaumMimoControllerOptions o;
-  o.order = 1;
-  EXPECT_TRUE(RejectsNaming(o, "NussbaumMimoControllerOptions", "order"));
-}
-
-TEST(OptionsValidate, OutputConstraintTransformOptions) {
-  EXPECT_TRUE(Accepts(OutputConstraintTransformOptions{}));
-  OutputConstraintTransformOptions o;
-  o.ka_bar = 2.0;  // breaks (4.5): ka² = 1 > ka_bar
-  EXPECT_TRUE(RejectsNaming(o, "OutputConstraintTransformOptions", "ka_bar"));
-}
-
-TEST(OptionsValidate, TimeVaryingConstraintTransformOptions) {
-  EXPECT_TRUE(Accepts(TimeVaryingConstraintTransformOptions{}));
-  TimeVaryingConstraintTransformOptions o;
-  o.min_gap = 0.0;
-  EXPECT_TRUE(RejectsNaming(o, "TimeVaryingConstraintTransformOptions", "min_gap"));
-}
-
-TEST(OptionsValidate, RbfNetworkOptions) {
-  EXPECT_TRUE(Accepts(RbfNetworkOptions{}));
-  RbfNetworkOptions o;
-  o.input_size = 0;
-  EXPECT_TRUE(RejectsNaming(o, "RbfNetworkOptions", "input_size"));
-}
-
-TEST(OptionsValidate, RbfnnFaultTolerantControllerOptions) {
-  EXPECT_TRUE(Accepts(RbfnnFaultTolerantControllerOptions{}));
-  RbfnnFaultTolerantControllerOptions o;
-  o.tau = 0.0;
-  EXPECT_TRUE(RejectsNaming(o, "RbfnnFaultTolerantControllerOptions", "tau"));
-}
-
-TEST(OptionsValidate, SlidingModeFilterOptions) {
-  EXPECT_TRUE(Accepts(SlidingModeFilterOptions{}));
-  SlidingModeFilterOptions o;
-  o.stage2.k = -1.0;
-  EXPECT_TRUE(RejectsNaming(o, "SlidingModeFilterOptions", "stage2.k"));
+// One broken field per struct whose defaults are valid.
+TEST(OptionsValidate, OneBrokenFieldIsNamed) {
+  using concord::testing::DefaultsPassAndBreaking;
+  EXPECT_TRUE(DefaultsPassAndBreaking<AdaptiveBacksteppingNetworkOptions>(
+      [](auto& o) { o.max_step_s = 0.0; }, "AdaptiveBacksteppingNetworkOptions", "max_step_s"));
+  EXPECT_TRUE(DefaultsPassAndBreaking<NussbaumGainOptions>([](auto& o) { o.max_initial_envelope = -1.0; },
+                                                           "NussbaumGainOptions", "max_initial_envelope"));
+  // ka² = 1 must exceed ka_bar, (4.5).
+  EXPECT_TRUE(DefaultsPassAndBreaking<OutputConstraintTransformOptions>([](auto& o) { o.ka_bar = 2.0; },
+                                                                        "OutputConstraintTransformOptions", "ka_bar"));
+  EXPECT_TRUE(DefaultsPassAndBreaking<TimeVaryingConstraintTransformOptions>(
+      [](auto& o) { o.min_gap = 0.0; }, "TimeVaryingConstraintTransformOptions", "min_gap"));
+  EXPECT_TRUE(
+      DefaultsPassAndBreaking<RbfNetworkOptions>([](auto& o) { o.input_size = 0; }, "RbfNetworkOptions", "input_size"));
+  EXPECT_TRUE(DefaultsPassAndBreaking<RbfnnFaultTolerantControllerOptions>(
+      [](auto& o) { o.tau = 0.0; }, "RbfnnFaultTolerantControllerOptions", "tau"));
+  EXPECT_TRUE(DefaultsPassAndBreaking<SlidingModeFilterOptions>([](auto& o) { o.stage2.k = -1.0; },
+                                                                "SlidingModeFilterOptions", "stage2.k"));
+  EXPECT_TRUE(DefaultsPassAndBreaking<EventTriggerOptions>([](auto& o) { o.decay_rate_per_s = -1.0; },
+                                                           "EventTriggerOptions", "decay_rate_per_s"));
+  EXPECT_TRUE(DefaultsPassAndBreaking<DenseQp2dOptions>([](auto& o) { o.parallel_tolerance = std::nan(""); },
+                                                        "DenseQp2dOptions", "parallel_tolerance"));
+  EXPECT_TRUE(DefaultsPassAndBreaking<DenseQp2dOptions>([](auto& o) { o.fallback_max_bisections = -1; },
+                                                        "DenseQp2dOptions", "fallback_max_bisections"));
+  // The defaults of NussbaumMimoControllerOptions are incomplete (no bound functions): order is checked first.
+  NussbaumMimoControllerOptions mimo;
+  mimo.order = 1;
+  EXPECT_TRUE(RejectsNaming(mimo, "NussbaumMimoControllerOptions", "order"));
 }
 
 }  // namespace

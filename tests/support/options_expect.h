@@ -25,6 +25,17 @@ template <class Options>
   return ::testing::AssertionSuccess() << why;
 }
 
+// The defaults pass, and after `breaks` changes one field of them,
+// RejectsNaming(type, field) holds.
+template <class Options, class Break>
+::testing::AssertionResult DefaultsPassAndBreaking(Break&& breaks, const std::string& type, const std::string& field) {
+  Options options;
+  std::string why;
+  if (options.Validate(&why) != Status::kSolved) return ::testing::AssertionFailure() << type << "{} rejected: " << why;
+  breaks(options);
+  return RejectsNaming(options, type, field);
+}
+
 template <class Options>
 ::testing::AssertionResult Accepts(const Options& options) {
   std::string why;
