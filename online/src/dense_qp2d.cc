@@ -288,7 +288,7 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eig
                                const DenseQp2dOptions& options) noexcept {
   DenseQp2dResult r;
   const Box box{lower, upper};
-  const bool box_ok = lower.allFinite() && upper.allFinite() && (upper - lower).minCoeff() >= 0.0;
+  const bool box_ok = lower.allFinite() && upper.allFinite() && lower.x() <= upper.x() && lower.y() <= upper.y();
   auto invalid = [&]() {
     r.status = Status::kInvalidInput;
     if (box_ok && u_nom.allFinite()) {

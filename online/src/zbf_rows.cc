@@ -56,13 +56,10 @@ bool ZbfRows::Prepare(std::span<const Eigen::Vector2d> p, std::span<const Eigen:
   return true;
 }
 
-void ZbfRows::InputBounds(int i, std::span<const Eigen::Vector2d> v, Eigen::Vector2d& lo,
-                          Eigen::Vector2d& hi) const noexcept {
+void ZbfRows::ClampVelocityBarriers(int i, std::span<const Eigen::Vector2d> v, Eigen::Vector2d& lo,
+                                    Eigen::Vector2d& hi) const noexcept {
   const double a = alpha_[i];
-  hi.setConstant(a);  // the box ‖u_i‖∞ ≤ α_i
-  lo.setConstant(-a);
-  if (!enforce_velocity_limits_ || box_only_[i]) return;
-  for (int c = 0; c < 2; ++c) {  // the velocity barriers, clamped into the box
+  for (int c = 0; c < 2; ++c) {
     hi[c] = std::min(a, std::max(-a, velocity_gain_ * (beta_[i] - v[i][c])));
     lo[c] = std::max(-a, std::min(a, -velocity_gain_ * (beta_[i] + v[i][c])));
   }
@@ -76,23 +73,23 @@ double ZbfRows::PushCapacity(int i, const Eigen::Vector2d& dir, std::span<const 
   return c;
 }
 
-double ZbfRows::Share(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v) const noexcept {
-  double share = alpha_[i] / (alpha_[i] + alpha_[j]);  // (6.22)
-  if (share_rule_ == ZbfShareRule::kCapacity && z.distance > 0.0 && !(box_only_[i] && box_only_[j])) {
-    const Eigen::Vector2d away = z.dp / z.distance;  // pushes i away from j
-    const double ci = PushCapacity(i, away, v), cj = PushCapacity(j, -away, v);
-    if (ci + cj > 0.0) share = ci / (ci + cj);
-  }
-  return share;
+double ZbfRows::CapacityShare(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v,
+                              double ratio) const noexcept {
+  const Eigen::Vector2d away = z.dp / z.distance;  // pushes i away from j
+  const double ci = PushCapacity(i, away, v), cj = PushCapacity(j, -away, v);
+  return ci + cj > 0.0 ? ci / (ci + cj) : ratio;
 }
 
 int ZbfRows::AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
                        std::span<Eigen::Vector2d> a, std::span<double> b, ZbfRowStats& stats) const noexcept {
-  int rows = 0;
+  // The extremes are kept in locals (not in `stats`, which the row stores to
+  // b could alias) and written once at the end: this is the hot loop of Step().
+  int rows = 0, inside = 0;
+  double min_h = stats.min_barrier, min_clearance = stats.min_clearance_m;
   auto note = [&](const ZbfPair& z, double offset) {
-    stats.min_barrier = std::min(stats.min_barrier, z.h);
-    stats.min_clearance_m = std::min(stats.min_clearance_m, z.distance - offset);
-    if (z.inside_margin) ++stats.inside_margin;
+    min_h = std::min(min_h, z.h);
+    min_clearance = std::min(min_clearance, z.distance - offset);
+    inside += z.inside_margin;
   };
   ForEachNeighbour(i, [&](int j, double) {
     const ZbfPair z = Pair(i, j, p, v);
@@ -101,15 +98,19 @@ int ZbfRows::AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<cons
     ++rows;
     note(z, safety_distance_m_);
   });
-  stats.pair_constraints += rows;
-  stats.max_neighbours = std::max(stats.max_neighbours, rows);
+  const int pairs = rows;
   ForEachObstacle(i, p, v, [&](const ZbfPair& z, double offset) {
     a[rows] = -z.dp;
     b[rows] = z.b;  // α_o = 0: the robot takes the whole b_io
     ++rows;
-    ++stats.obstacle_constraints;
     note(z, offset);
   });
+  stats.pair_constraints += pairs;
+  stats.obstacle_constraints += rows - pairs;
+  stats.max_neighbours = std::max(stats.max_neighbours, pairs);
+  stats.inside_margin += inside;
+  stats.min_barrier = min_h;
+  stats.min_clearance_m = min_clearance;
   return rows;
 }
 

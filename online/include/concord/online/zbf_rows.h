@@ -112,8 +112,13 @@ class ZbfRows {
   int AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
                 std::span<Eigen::Vector2d> a, std::span<double> b, ZbfRowStats& stats) const noexcept;
 
-  // Agent i's bounds lo ≤ u_i ≤ hi (componentwise; the velocity-row rule above).
-  void InputBounds(int i, std::span<const Eigen::Vector2d> v, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const noexcept;
+  // Agent i's bounds lo ≤ u_i ≤ hi (componentwise; the velocity-row rule
+  // above). Inline: it runs once per agent and step.
+  void InputBounds(int i, std::span<const Eigen::Vector2d> v, Eigen::Vector2d& lo, Eigen::Vector2d& hi) const noexcept {
+    hi.setConstant(alpha_[i]);  // the box ‖u_i‖∞ ≤ α_i
+    lo.setConstant(-alpha_[i]);
+    if (!box_only_[i]) ClampVelocityBarriers(i, v, lo, hi);
+  }
 
   // The joint QP of the agents group[0 … G−1] (local index k = position in
   // `group`; local[j] = j's local index, −1 outside the group): the whole pair
@@ -133,8 +138,14 @@ class ZbfRows {
                       std::vector<Eigen::Triplet<double>>& triplets, std::vector<double>& lower,
                       std::vector<double>& upper) const;
 
-  // Share of b_ij that agent i takes under the share rule, for the pair terms z of (i, j).
-  double Share(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v) const noexcept;
+  // Share of b_ij that agent i takes under the share rule, for the pair terms
+  // z of (i, j). Inline: it runs once per row; the capacities are computed
+  // only when a velocity barrier can bind one of the two agents.
+  double Share(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v) const noexcept {
+    const double ratio = alpha_[i] / (alpha_[i] + alpha_[j]);  // (6.22)
+    if (share_rule_ != ZbfShareRule::kCapacity || !(z.distance > 0.0) || (box_only_[i] && box_only_[j])) return ratio;
+    return CapacityShare(i, j, z, v, ratio);
+  }
 
   // Calls f(j, ‖p_j − p_i‖) for every neighbour j of agent i: ‖Δp_ij‖ ≤ max(R_i, R_j).
   // Uses the grid of the last Prepare().
@@ -166,6 +177,11 @@ class ZbfRows {
       f(ComputeZbfPair(p[i], v[i], ob.centre, Eigen::Vector2d::Zero(), alpha_[i], offset, gamma_, min_gap_m_), offset);
     }
   }
+  // The velocity barriers of agent i clamped into the box [lo, hi] (the rule above).
+  void ClampVelocityBarriers(int i, std::span<const Eigen::Vector2d> v, Eigen::Vector2d& lo,
+                             Eigen::Vector2d& hi) const noexcept;
+  // c_i/(c_i + c_j) with the push capacities below; `ratio` when c_i + c_j = 0.
+  double CapacityShare(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v, double ratio) const noexcept;
   // Capacity c_i of agent i to accelerate along the unit vector `dir` this
   // step within its bounds (≥ 0): Σ_c |dir_c| max(0, hi_c or −lo_c by the sign of dir_c).
   double PushCapacity(int i, const Eigen::Vector2d& dir, std::span<const Eigen::Vector2d> v) const noexcept;
