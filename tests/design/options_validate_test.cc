@@ -45,14 +45,13 @@ TEST(OptionsValidate, LmiOptions) {
 }
 
 TEST(OptionsValidate, SdpSolverOptions) {
-  EXPECT_TRUE(Accepts(SdpSolverOptions{}));
+  using concord::testing::DefaultsPassAndBreaking;
+  EXPECT_TRUE(DefaultsPassAndBreaking<SdpSolverOptions>([](auto& o) { o.step_fraction = 1.0; }, "SdpSolverOptions",
+                                                        "step_fraction"));
+  // above max_mu_ratio = 0.5
+  EXPECT_TRUE(DefaultsPassAndBreaking<SdpSolverOptions>([](auto& o) { o.min_mu_ratio = 0.9; }, "SdpSolverOptions",
+                                                        "min_mu_ratio"));
   SdpSolverOptions o;
-  o.step_fraction = 1.0;
-  EXPECT_TRUE(RejectsNaming(o, "SdpSolverOptions", "step_fraction"));
-  o = {};
-  o.min_mu_ratio = 0.9;  // > max_mu_ratio = 0.5
-  EXPECT_TRUE(RejectsNaming(o, "SdpSolverOptions", "min_mu_ratio"));
-  o = {};
   o.max_newton_iterations = 0;
   EXPECT_TRUE(RejectsNaming(o, "SdpSolverOptions", "max_newton_iterations"));
   // minimise y s.t. y ≥ 0 as a 1×1 LMI; SolveSdp throws with the message.

@@ -43,14 +43,11 @@ TEST(OptionsCheck, WordsTheFirstBrokenRule) {
 }
 
 TEST(OptionsValidate, Rk4Options) {
-  EXPECT_TRUE(Accepts(Rk4Options{}));
+  using concord::testing::DefaultsPassAndBreaking;
+  EXPECT_TRUE(DefaultsPassAndBreaking<Rk4Options>([](auto& o) { o.step_s = 0.0; }, "Rk4Options", "step_s"));
+  EXPECT_TRUE(DefaultsPassAndBreaking<Rk4Options>([](auto& o) { o.max_steps = 0; }, "Rk4Options", "max_steps"));
+  // The integrator throws with the message.
   Rk4Options o;
-  o.step_s = 0.0;
-  EXPECT_TRUE(RejectsNaming(o, "Rk4Options", "step_s"));
-  o = {};
-  o.max_steps = 0;
-  EXPECT_TRUE(RejectsNaming(o, "Rk4Options", "max_steps"));
-  // The integrator throws with the same message.
   o.step_s = -1.0;
   std::string why;
   (void)o.Validate(&why);

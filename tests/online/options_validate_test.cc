@@ -87,11 +87,10 @@ TEST(OptionsValidate, ZbfQpOptions) {
 }
 
 TEST(OptionsValidate, SparseQpOptions) {
-  EXPECT_TRUE(Accepts(SparseQpOptions{}));
+  using concord::testing::DefaultsPassAndBreaking;
+  EXPECT_TRUE(
+      DefaultsPassAndBreaking<SparseQpOptions>([](auto& o) { o.tolerance = 0.0; }, "SparseQpOptions", "tolerance"));
   SparseQpOptions o;
-  o.tolerance = 0.0;
-  EXPECT_TRUE(RejectsNaming(o, "SparseQpOptions", "tolerance"));
-  o = {};
   o.step_fraction = 1.5;
   EXPECT_TRUE(RejectsNaming(o, "SparseQpOptions", "step_fraction"));
   // Checked once, in the constructor: every Solve() then says why.
