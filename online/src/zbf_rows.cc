@@ -7,8 +7,14 @@
 namespace concord::online {
 
 Status ZbfRows::Setup(int num_agents, const ZbfQpOptions& o, std::string* why) {
-  const std::size_t n = static_cast<std::size_t>(std::max(0, num_agents));
   n_ = 0;
+  const std::size_t n = static_cast<std::size_t>(std::max(0, num_agents));
+  if (num_agents < 1 || o.alpha.size() != n || o.beta.size() != n) {
+    if (why != nullptr)
+      *why = "ZbfRows::Setup expects N ≥ 1 agents and alpha, beta of size N, got N = " + std::to_string(num_agents) +
+             ", sizes " + std::to_string(o.alpha.size()) + " and " + std::to_string(o.beta.size());
+    return Status::kInvalidInput;
+  }
   safety_distance_m_ = o.safety_distance_m;
   gamma_ = o.gamma;
   min_gap_m_ = o.min_gap_m;
@@ -48,7 +54,8 @@ Status ZbfRows::Setup(int num_agents, const ZbfQpOptions& o, std::string* why) {
 }
 
 bool ZbfRows::Prepare(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) noexcept {
-  if (!grid_.Build(p)) return false;
+  const std::size_t n = static_cast<std::size_t>(n_);
+  if (n == 0 || p.size() != n || v.size() != n || !grid_.Build(p)) return false;
   for (int i = 0; i < n_; ++i) {
     box_only_[i] =
         !enforce_velocity_limits_ || velocity_gain_ * (beta_[i] - v[i].lpNorm<Eigen::Infinity>()) >= alpha_[i];

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
 #include <vector>
 
 #include "concord/online/sparse_qp.h"
@@ -53,6 +54,18 @@ TEST(ZbfRows, VelocityBoundsAreTheBarrierClampedIntoTheBox) {
   rows.InputBounds(0, fast, lo, hi);
   EXPECT_EQ(lo, Eigen::Vector2d(-1.0, 1.0));
   EXPECT_EQ(hi, Eigen::Vector2d(-1.0, 1.0));
+}
+
+TEST(ZbfRows, RejectsSizesItWasNotSetUpFor) {
+  ZbfRows rows;
+  std::string why;
+  EXPECT_EQ(rows.Setup(0, Options(0), &why), Status::kInvalidInput);
+  EXPECT_NE(why.find("N ≥ 1"), std::string::npos) << why;
+  EXPECT_EQ(rows.Setup(3, Options(2), &why), Status::kInvalidInput);
+  ASSERT_EQ(rows.Setup(2, Options(2), &why), Status::kSolved) << why;
+  const std::vector<Eigen::Vector2d> p = {{0.0, 0.0}, {1.0, 0.0}}, v(2, Eigen::Vector2d::Zero());
+  EXPECT_TRUE(rows.Prepare(p, v));
+  EXPECT_FALSE(rows.Prepare(std::span(p).first(1), std::span(v).first(1)));
 }
 
 TEST(ZbfRows, TheThreeQpsGetTheSameRows) {

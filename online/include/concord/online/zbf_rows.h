@@ -96,14 +96,15 @@ class ZbfRows {
  public:
   // Per-agent radii (6.23), obstacles and the neighbour grid for N agents
   // from options that passed ZbfQpOptions::Validate() with alpha and beta of
-  // size N. Allocates. Returns kInvalidInput (reason in *why) only when the
-  // neighbour grid cannot be set up.
+  // size N. Allocates. Returns kInvalidInput (reason in *why) when N < 1,
+  // alpha or beta is not of size N, or the neighbour grid cannot be set up.
   [[nodiscard]] Status Setup(int num_agents, const ZbfQpOptions& options, std::string* why);
 
   // Sorts the positions p into the neighbour grid and notes, per agent,
   // whether a velocity barrier can bind this step. Call once per step before
   // the row functions, with p and v of size N (finite); p must stay alive and
-  // unchanged while rows are formed. False when the grid rejects p.
+  // unchanged while rows are formed. False when not set up, a size differs
+  // or the grid rejects p.
   bool Prepare(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) noexcept;
 
   // Agent i's half-planes of (6.24): its share of every pair row, then its
