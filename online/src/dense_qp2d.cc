@@ -29,9 +29,36 @@ Eigen::Vector2d BoxNormal(int side) {
   }
 }
 
-// The bounds lo ≤ u ≤ hi (componentwise, lo ≤ hi); the symmetric box |u_c| ≤ box_c is lo = −box, hi = box.
+// The bounds lo ≤ u ≤ hi (componentwise, lo ≤ hi). Every function below is
+// a template over the two kinds, so the symmetric box |u_c| ≤ box_c (the
+// common case) costs what it did before general bounds existed; both give
+// the same bits for lo = −box, hi = box.
 struct Box {
-  Eigen::Vector2d lo, hi;
+  Eigen::Vector2d lower, upper;
+  double lo(int c) const { return lower[c]; }
+  double hi(int c) const { return upper[c]; }
+  Eigen::Vector2d Clamp(const Eigen::Vector2d& x) const { return x.cwiseMax(lower).cwiseMin(upper); }
+  bool Valid() const {
+    return lower.allFinite() && upper.allFinite() && lower.x() <= upper.x() && lower.y() <= upper.y();
+  }
+  // max of aᵀu over the bounds
+  double MaxDot(const Eigen::Vector2d& a) const {
+    return std::max(a.x() * lower.x(), a.x() * upper.x()) + std::max(a.y() * lower.y(), a.y() * upper.y());
+  }
+  // How far x lies outside coordinate c's bounds (≤ 0 inside).
+  double Excess(const Eigen::Vector2d& x, int c) const { return std::max(x[c] - upper[c], lower[c] - x[c]); }
+  double Scale(int c) const { return std::max(upper[c], -lower[c]); }
+};
+
+struct SymmetricBox {
+  Eigen::Vector2d half;
+  double lo(int c) const { return -half[c]; }
+  double hi(int c) const { return half[c]; }
+  Eigen::Vector2d Clamp(const Eigen::Vector2d& x) const { return x.cwiseMax(-half).cwiseMin(half); }
+  bool Valid() const { return half.allFinite() && half.minCoeff() >= 0.0; }
+  double MaxDot(const Eigen::Vector2d& a) const { return std::abs(a.x()) * half.x() + std::abs(a.y()) * half.y(); }
+  double Excess(const Eigen::Vector2d& x, int c) const { return std::abs(x[c]) - half[c]; }
+  double Scale(int c) const { return half[c]; }
 };
 
 struct Point {
@@ -47,15 +74,16 @@ inline double Rhs(std::span<const Eigen::Vector2d> a, std::span<const double> b,
 }
 
 // Box-projected nominal point and the box sides it rests on.
-void BoxPoint(const Eigen::Vector2d& u_nom, const Box& box, Point& out) {
+template <class B>
+void BoxPoint(const Eigen::Vector2d& u_nom, const B& box, Point& out) {
   out.num_active = 0;
   out.active[0] = out.active[1] = DenseQp2dResult::kNone;
   for (int c = 0; c < 2; ++c) {
-    if (u_nom[c] > box.hi[c]) {
-      out.x[c] = box.hi[c];
+    if (u_nom[c] > box.hi(c)) {
+      out.x[c] = box.hi(c);
       out.active[out.num_active++] = -1 - (2 * c);
-    } else if (u_nom[c] < box.lo[c]) {
-      out.x[c] = box.lo[c];
+    } else if (u_nom[c] < box.lo(c)) {
+      out.x[c] = box.lo(c);
       out.active[out.num_active++] = -1 - (2 * c + 1);
     } else {
       out.x[c] = u_nom[c];
@@ -69,9 +97,9 @@ void BoxPoint(const Eigen::Vector2d& u_nom, const Box& box, Point& out) {
 // of u_nom and d the unit direction, the objective is ½t² + const, so the
 // answer is t = 0 clamped to the interval the other constraints cut out.
 // Returns false when that interval is empty (beyond the tolerance).
-template <class Rows>
+template <class B, class Rows>
 bool SolveOnLine(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
-                 const Box& box, double shift, const DenseQp2dOptions& opt, int k, const Rows& rows, int count,
+                 const B& box, double shift, const DenseQp2dOptions& opt, int k, const Rows& rows, int count,
                  Point& out) {
   const Eigen::Vector2d& ak = a[k];
   const double nk2 = ak.squaredNorm();
@@ -84,13 +112,12 @@ bool SolveOnLine(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> 
   int lo_id = DenseQp2dResult::kNone, hi_id = DenseQp2dResult::kNone;
   for (int c = 0; c < 2; ++c) {
     if (std::abs(d[c]) <= opt.parallel_tolerance) {
-      const double excess = std::max(p0[c] - box.hi[c], box.lo[c] - p0[c]);
-      if (excess > opt.empty_interval_tolerance * (1.0 + std::max(box.hi[c], -box.lo[c]))) return false;
+      if (box.Excess(p0, c) > opt.empty_interval_tolerance * (1.0 + box.Scale(c))) return false;
       continue;
     }
     const double inv = 1.0 / d[c];
-    const double t_plus = (box.hi[c] - p0[c]) * inv;   // side +c
-    const double t_minus = (box.lo[c] - p0[c]) * inv;  // side −c
+    const double t_plus = (box.hi(c) - p0[c]) * inv;   // side +c
+    const double t_minus = (box.lo(c) - p0[c]) * inv;  // side −c
     if (d[c] > 0.0) {
       if (t_plus < hi) hi = t_plus, hi_id = -1 - 2 * c;
       if (t_minus > lo) lo = t_minus, lo_id = -1 - (2 * c + 1);
@@ -138,15 +165,16 @@ bool SolveOnLine(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> 
     out.num_active = 2;
   }
   // The box is kept exactly: the clamp only removes rounding of p0 + t·d.
-  out.x = (p0 + t * d).cwiseMax(box.lo).cwiseMin(box.hi);
+  out.x = box.Clamp(p0 + t * d);
   return true;
 }
 
 // Plain incremental (Seidel) order over all rows: row k, when violated,
 // moves the optimum onto its line with rows 0 … k−1 as constraints. Used when
 // the working set below would outgrow its stack array.
+template <class B>
 bool ProjectInOrder(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
-                    const Box& box, double shift, const DenseQp2dOptions& opt, Point& out) {
+                    const B& box, double shift, const DenseQp2dOptions& opt, Point& out) {
   BoxPoint(u_nom, box, out);
   const int m = static_cast<int>(a.size());
   for (int k = 0; k < m; ++k) {
@@ -173,8 +201,9 @@ enum class Outcome { kOptimal, kEmpty, kInvalid };
 // `max_violation` receives max_k (a_kᵀx − b_k) of the last pass (shifted).
 // With `validate`, the first pass also detects non-finite data and zero
 // normals with b_k < 0 (Outcome::kInvalid).
+template <class B>
 Outcome Project(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
-                const Box& box, double shift, const DenseQp2dOptions& opt, bool validate, Point& out,
+                const B& box, double shift, const DenseQp2dOptions& opt, bool validate, Point& out,
                 double& max_violation) {
   BoxPoint(u_nom, box, out);
   const int m = static_cast<int>(a.size());
@@ -229,8 +258,9 @@ Eigen::Vector2d Normal(std::span<const Eigen::Vector2d> a, int id) { return id >
 // Multipliers of the active constraints and the KKT residual of `p` for the
 // problem with the half-planes shifted by `shift`·‖a_k‖; `max_shifted` is
 // max_k (a_kᵀx − b_k − shift‖a_k‖) from Project().
-void FillKkt(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
-             const Box& box, double shift, const Point& p, double max_shifted, DenseQp2dResult& r) {
+template <class B>
+void FillKkt(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b, const B& box,
+             double shift, const Point& p, double max_shifted, DenseQp2dResult& r) {
   r.u = p.x;
   r.num_active = p.num_active;
   r.active[0] = p.active[0];
@@ -261,7 +291,7 @@ void FillKkt(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, s
     }
   }
   double box_viol = 0.0;
-  for (int c = 0; c < 2; ++c) box_viol = std::max({box_viol, p.x[c] - box.hi[c], box.lo[c] - p.x[c]});
+  for (int c = 0; c < 2; ++c) box_viol = std::max(box_viol, box.Excess(p.x, c));
   double viol = std::max(box_viol, max_shifted);
   const double viol_shifted = viol;
   if (shift != 0.0) {  // the unshifted violation (fallback only)
@@ -281,18 +311,16 @@ bool RowsValid(std::span<const Eigen::Vector2d> a, std::span<const double> b) {
   return true;
 }
 
-}  // namespace
-
-DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a,
-                               std::span<const double> b, const Eigen::Vector2d& lower, const Eigen::Vector2d& upper,
-                               const DenseQp2dOptions& options) noexcept {
+// SolveDenseQp2d() for either kind of bounds.
+template <class B>
+DenseQp2dResult Solve(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a, std::span<const double> b,
+                      const B& box, const DenseQp2dOptions& options) noexcept {
   DenseQp2dResult r;
-  const Box box{lower, upper};
-  const bool box_ok = lower.allFinite() && upper.allFinite() && lower.x() <= upper.x() && lower.y() <= upper.y();
+  const bool box_ok = box.Valid();
   auto invalid = [&]() {
     r.status = Status::kInvalidInput;
     if (box_ok && u_nom.allFinite()) {
-      r.u = u_nom.cwiseMax(lower).cwiseMin(upper);
+      r.u = box.Clamp(u_nom);
     } else {
       r.u.setZero();
     }
@@ -317,10 +345,7 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eig
   for (std::size_t k = 0; k < a.size(); ++k) {
     const double nk = a[k].norm();
     if (nk == 0.0) continue;
-    // max of a_kᵀu over the box
-    const double top =
-        std::max(a[k].x() * lower.x(), a[k].x() * upper.x()) + std::max(a[k].y() * lower.y(), a[k].y() * upper.y());
-    const double worst = (top - b[k]) / nk;
+    const double worst = (box.MaxDot(a[k]) - b[k]) / nk;
     hi = std::max(hi, worst);
   }
   hi = hi * (1.0 + 1e-15) + 1e-300;  // the whole box is feasible at `hi`
@@ -338,7 +363,7 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eig
     // Cannot happen mathematically (the box is feasible at the initial hi);
     // keep the input safe-by-construction: the box-clamped nominal.
     r.status = Status::kNumericalFailure;
-    r.u = u_nom.cwiseMax(lower).cwiseMin(upper);
+    r.u = box.Clamp(u_nom);
     r.fell_back = true;
     return r;
   }
@@ -349,10 +374,18 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eig
   return r;
 }
 
+}  // namespace
+
 DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a,
                                std::span<const double> b, const Eigen::Vector2d& box,
                                const DenseQp2dOptions& options) noexcept {
-  return SolveDenseQp2d(u_nom, a, b, -box, box, options);
+  return Solve(u_nom, a, b, SymmetricBox{box}, options);
+}
+
+DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a,
+                               std::span<const double> b, const Eigen::Vector2d& lower, const Eigen::Vector2d& upper,
+                               const DenseQp2dOptions& options) noexcept {
+  return Solve(u_nom, a, b, Box{lower, upper}, options);
 }
 
 Status DenseQp2dOptions::Validate(std::string* why) const {

@@ -123,10 +123,16 @@ Status ZbfQpController::Step(std::span<const Eigen::Vector2d> p, std::span<const
   ZbfRowStats row_stats;
   for (int i = 0; i < n_; ++i) {
     const int rows = rows_.AgentRows(i, p, v, rows_a_, rows_b_, row_stats);
-    Eigen::Vector2d lo, hi;
-    rows_.InputBounds(i, v, lo, hi);
-    const DenseQp2dResult r = SolveDenseQp2d(u_nominal[i], std::span<const Eigen::Vector2d>(rows_a_.data(), rows),
-                                             std::span<const double>(rows_b_.data(), rows), lo, hi, options_.qp);
+    const std::span<const Eigen::Vector2d> a(rows_a_.data(), rows);
+    const std::span<const double> b(rows_b_.data(), rows);
+    DenseQp2dResult r;
+    if (rows_.box_only(i)) {  // the bounds are the box: its symmetric form (same bits, a little cheaper)
+      r = SolveDenseQp2d(u_nominal[i], a, b, Eigen::Vector2d::Constant(options_.alpha[i]), options_.qp);
+    } else {
+      Eigen::Vector2d lo, hi;
+      rows_.InputBounds(i, v, lo, hi);
+      r = SolveDenseQp2d(u_nominal[i], a, b, lo, hi, options_.qp);
+    }
     u[i] = r.u;
     fell_back_[i] = r.status == Status::kSolved ? 0 : 1;
     if (r.status == Status::kSolved) {

@@ -161,6 +161,9 @@ class ZbfRows {
   // Neighbour radius R_i used for agent i, and its corrected (6.23) radius (m).
   double radius(int i) const { return radius_[i]; }
   double corrected_radius(int i) const { return corrected_radius_[i]; }
+  // True when no velocity barrier can bind agent i this step (last Prepare()):
+  // its bounds are then the box ‖u_i‖∞ ≤ α_i.
+  bool box_only(int i) const { return box_only_[i] != 0; }
   // Upper bound on AgentRows() (N − 1 pairs plus every obstacle).
   int max_agent_rows() const { return max_agent_rows_; }
 
