@@ -5,26 +5,24 @@
 #include <stdexcept>
 #include <string>
 
+#include "concord/models/options_check.h"
+
 namespace concord::models {
 
 Status ClosedLoopIntegrationOptions::Validate(std::string* why) const {
-  auto fail = [why](const std::string& m) {
-    if (why != nullptr) *why = "ClosedLoopIntegrationOptions." + m;
-    return Status::kInvalidInput;
-  };
-  if (!(horizon_s > 0.0) || !std::isfinite(horizon_s))
-    return fail("horizon_s must be finite and > 0, got " + std::to_string(horizon_s));
-  if (!(sample_period_s > 0.0) || !std::isfinite(sample_period_s))
-    return fail("sample_period_s must be finite and > 0, got " + std::to_string(sample_period_s));
-  if (samples < 1) return fail("samples must be ≥ 1, got " + std::to_string(samples));
-  if (!(sample_slack_s >= 0.0)) return fail("sample_slack_s must be ≥ 0, got " + std::to_string(sample_slack_s));
-  if (!(min_locate_step_s > 0.0))
-    return fail("min_locate_step_s must be > 0, got " + std::to_string(min_locate_step_s));
-  if (max_locate_restarts < 0) return fail("max_locate_restarts must be ≥ 0");
-  if (max_steps < 1 || max_events < 0) return fail("max_steps must be ≥ 1 and max_events ≥ 0");
-  if (integrator.Validate() != Status::kSolved) return fail("integrator: invalid adaptive integrator options");
-  if (events.Validate() != Status::kSolved) return fail("events: invalid event location options");
-  return Status::kSolved;
+  std::string inner;
+  return OptionsCheck("ClosedLoopIntegrationOptions", why)
+      .Positive("horizon_s", horizon_s)
+      .Positive("sample_period_s", sample_period_s)
+      .IntAtLeast("samples", samples, 1)
+      .NonNegative("sample_slack_s", sample_slack_s)
+      .Positive("min_locate_step_s", min_locate_step_s)
+      .IntAtLeast("max_locate_restarts", max_locate_restarts, 0)
+      .IntAtLeast("max_steps", max_steps, 1)
+      .IntAtLeast("max_events", max_events, 0)
+      .Nested("integrator", integrator.Validate(&inner), inner)
+      .Nested("events", events.Validate(&inner), inner)
+      .status();
 }
 
 ClosedLoopIntegrationResult IntegrateClosedLoop(ClosedLoopSystem& system, const Eigen::VectorXd& x0,

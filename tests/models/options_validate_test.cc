@@ -7,6 +7,7 @@
 #include <string>
 
 #include "concord/models/adaptive_integrator.h"
+#include "concord/models/closed_loop_integration.h"
 #include "concord/models/options_check.h"
 #include "concord/models/rk4_integrator.h"
 #include "support/options_expect.h"
@@ -83,6 +84,15 @@ TEST(OptionsValidate, EventLocationOptions) {
                                                             "subintervals"));
   EXPECT_TRUE(DefaultsPassAndBreaking<EventLocationOptions>([](auto& o) { o.time_tolerance_s = std::nan(""); },
                                                             "EventLocationOptions", "time_tolerance_s"));
+}
+
+TEST(OptionsValidate, ClosedLoopIntegrationOptions) {
+  using concord::testing::DefaultsPassAndBreaking;
+  EXPECT_TRUE(DefaultsPassAndBreaking<ClosedLoopIntegrationOptions>(
+      [](auto& o) { o.max_locate_restarts = -1; }, "ClosedLoopIntegrationOptions", "max_locate_restarts"));
+  EXPECT_TRUE(DefaultsPassAndBreaking<ClosedLoopIntegrationOptions>([](auto& o) { o.events.subintervals = 0; },
+                                                                    "ClosedLoopIntegrationOptions",
+                                                                    "events: EventLocationOptions.subintervals"));
 }
 
 }  // namespace
