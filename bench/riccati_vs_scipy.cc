@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "concord/design/riccati.h"
+#include "concord/problems/command_line_contract.h"
 
 namespace {
 

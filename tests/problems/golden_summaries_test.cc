@@ -5,6 +5,20 @@
 // `concord simulate --json`: bitwise, unless the table below states why a
 // number moved and by how much it may differ.
 //
+// Re-recorded on purpose (record_golden_summaries.py CASE …), with why:
+//  * ch6_swap_n100, ch6_crowd, ch6_swap_n1000, when one builder of the ZBF
+//    rows (online/zbf_rows.h) replaced three: the velocity barrier is now a
+//    hard bound in the per-agent QP as in the other two (the minimal-slack
+//    fallback used to relax it with the safety rows, so robots could exceed
+//    β). With the old rows restored these cases matched the first recording
+//    bit for bit. Sizes: ch6_crowd max_speed_observed 0.50133 → 0.50000
+//    (β = 0.5), fallback_steps 169 → 124, repaired_agent_steps 547 → 764,
+//    qp_infeasible_steps 132 → 135, min_barrier 0.45390 → 0.45875 (+1.1e-2
+//    relative), min_clearance 0.063055 → 0.064309 m; ch6_swap_n100
+//    min_barrier +2.3e-6, min_clearance +4.7e-6, final_tracking_error +1.6e-7
+//    relative, repaired_agent_steps 39066 → 39064; ch6_swap_n1000 min_barrier
+//    +1.6e-15 (rounding: the bound is met at a box side).
+//
 // Keys the refactoring renamed are mapped (kRenamed); a recorded key that
 // disappeared fails the test unless it is listed in kRemoved with the reason.
 // New keys are allowed (the shared header adds some). The shared header

@@ -4,7 +4,8 @@ tests/problems/golden_summaries_test.cc: runs `concord simulate FILE
 --set ... --out DIR --json` for each case below and writes
 golden_summaries.json next to this script.
 
-Usage: /usr/bin/python3 record_golden_summaries.py PATH/TO/concord
+Usage: /usr/bin/python3 record_golden_summaries.py PATH/TO/concord [CASE ...]
+(with CASE names: re-record only those cases, keeping the others as recorded)
 
 What is kept: the summary printed by `concord simulate --json`, without the
 keys that are not results of the run (timings, file lists, messages, the
@@ -54,8 +55,17 @@ def strip(value):
 
 def main():
     concord = os.path.abspath(sys.argv[1])
+    only = set(sys.argv[2:])
+    path = os.path.join(HERE, "golden_summaries.json")
+    kept = {}
+    if only:
+        with open(path) as f:
+            kept = {c["name"]: c for c in json.load(f)["cases"]}
     out = {"recorded_with": "record_golden_summaries.py", "cases": []}
     for name, file, sets in CASES:
+        if only and name not in only:
+            out["cases"].append(kept[name])
+            continue
         with tempfile.TemporaryDirectory() as d:
             cmd = [concord, "simulate", os.path.join(ROOT, "problems", "data", file), "--out", d, "--json"]
             for s in sets:
@@ -67,7 +77,7 @@ def main():
         out["cases"].append({"name": name, "file": file, "sets": sets, "exit_code": run.returncode,
                              "summary": strip(summary)})
         print(name, run.returncode, file=sys.stderr)
-    with open(os.path.join(HERE, "golden_summaries.json"), "w") as f:
+    with open(path, "w") as f:
         json.dump(out, f, indent=1, sort_keys=True)
         f.write("\n")
 
