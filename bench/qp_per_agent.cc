@@ -1,7 +1,7 @@
 // Per-agent QP (6.24) timing on the fixed scene of issue 6: N = 1000 agents,
 // 20 control steps; every agent's QP of every step is re-solved and timed
 // (see the timing comment in main), giving mean and p99 per QP, against the
-// previous Seidel-order solver in the same run (ratio and agreement). Then a sample of the same QPs
+// previous solvers in the same run (ratios and agreement). Then a sample of the same QPs
 // is exported and solved by cvxopt's solvers.qp (/usr/bin/python3,
 // bench/qp_cvxopt.py) in the same run: accuracy and time ratios.
 #include <cstdlib>
@@ -11,6 +11,7 @@
 
 #include "concord/online/dense_qp2d.h"
 #include "dense_qp2d_seidel_reference.h"
+#include "dense_qp2d_working_set_reference.h"
 #include "zbf_bench_scene.h"
 
 using namespace concord;
@@ -24,16 +25,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", ctrl.message().c_str());
     return 1;
   }
-  // All rows in two contiguous pools, QP after QP (the controller solves each
-  // agent's QP from one contiguous buffer it has just written, hot in cache).
+  // All rows in contiguous pools, QP after QP (the controller solves each
+  // agent's QP from one contiguous buffer it has just written, hot in cache):
+  // structure of arrays (ax, ay, b: what ZbfRows writes and the controller
+  // solves) and Vector2d normals (the peers' layout).
   struct Qp {
     Eigen::Vector2d u_nom;
     std::span<const Eigen::Vector2d> a;
-    std::span<const double> b;
+    std::span<const double> ax, ay, b;
   };
   std::vector<Qp> qps;
   std::vector<Eigen::Vector2d> pool_a;
-  std::vector<double> pool_b;
+  std::vector<double> pool_ax, pool_ay, pool_b;
   std::vector<std::size_t> offset;
   std::vector<Eigen::Vector2d> u(n);
   int fallbacks = 0;
@@ -46,94 +49,115 @@ int main(int argc, char** argv) {
       ctrl.AgentConstraints(i, s.p, s.v, a, b);
       offset.push_back(pool_a.size());
       pool_a.insert(pool_a.end(), a.begin(), a.end());
+      for (const Eigen::Vector2d& r : a) pool_ax.push_back(r.x()), pool_ay.push_back(r.y());
       pool_b.insert(pool_b.end(), b.begin(), b.end());
-      qps.push_back({s.u_nom[i], {}, {}});
+      qps.push_back({s.u_nom[i], {}, {}, {}, {}});
     }
     bench::Advance(s, u);
   }
   offset.push_back(pool_a.size());
   for (std::size_t k = 0; k < qps.size(); ++k) {
-    qps[k].a = std::span<const Eigen::Vector2d>(pool_a.data() + offset[k], offset[k + 1] - offset[k]);
-    qps[k].b = std::span<const double>(pool_b.data() + offset[k], offset[k + 1] - offset[k]);
+    const std::size_t o = offset[k], m = offset[k + 1] - offset[k];
+    qps[k].a = std::span<const Eigen::Vector2d>(pool_a.data() + o, m);
+    qps[k].ax = std::span<const double>(pool_ax.data() + o, m);
+    qps[k].ay = std::span<const double>(pool_ay.data() + o, m);
+    qps[k].b = std::span<const double>(pool_b.data() + o, m);
   }
   const Eigen::Vector2d box(1.0, 1.0);
   const std::size_t nq = qps.size();
-  // Timing, both solvers in the same run: `kSweeps` sweeps over all QPs in
-  // order (each QP once per sweep, so caches and branch predictors see the
-  // sequence the controller produces), cut into blocks of kBlock consecutive
-  // QPs; each block is timed for the current solver, then for the previous one
-  // (bench/dense_qp2d_seidel_reference.h). The machine is shared, so every
-  // block keeps its smallest time over the sweeps (drops preemptions); the mean
-  // per QP is the sum of the block minima over the number of QPs. For p50/p99
-  // every single solve is timed too (clock overhead, calibrated below, taken
-  // off), smallest over the sweeps per QP. Last, the measure of the earlier
-  // version of this bench: each QP solved kReps times in a row (branch
-  // predictors learn that QP), the block timed, smallest over the sweeps.
-  const int kSweeps = 9, kBlock = 50;
+  const online::DenseQp2dOptions opt;
+  // The solvers timed, all in the same run: [0] the current one as the
+  // controller calls it (rows as arrays), [1] the same on Vector2d rows, [2]
+  // the solver before issue 23 (bench/dense_qp2d_working_set_reference.h),
+  // [3] the Seidel-order solver before that (bench/dense_qp2d_seidel_reference.h).
+  const char* names[] = {"exact 2-D solver (working set, branch-free passes, rows as arrays)",
+                         "the same, rows as Vector2d", "working set as before issue 23 (previous solver)",
+                         "Seidel, index order (the solver before that)"};
+  constexpr int kSolvers = 4;
+  auto solve = [&](int which, std::size_t k) {
+    const Qp& q = qps[k];
+    switch (which) {
+      case 0:
+        return online::SolveDenseQp2d(q.u_nom, online::HalfPlanes(q.ax, q.ay, q.b), box, opt);
+      case 1:
+        return online::SolveDenseQp2d(q.u_nom, q.a, q.b, box, opt);
+      case 2:
+        return bench::working_set_reference::SolveDenseQp2d(q.u_nom, q.a, q.b, box, opt);
+      default:
+        return bench::seidel_reference::SolveDenseQp2d(q.u_nom, q.a, q.b, box, opt);
+    }
+  };
+  // Timing: `kSweeps` sweeps over all QPs in order (each QP once per sweep,
+  // so caches and branch predictors see the sequence the controller
+  // produces), cut into blocks of kBlock consecutive QPs; each block is timed
+  // for every solver in turn. The machine is shared, so every block keeps its
+  // smallest time over the sweeps (drops preemptions); the mean per QP is the
+  // sum of the block minima over the number of QPs. For p50/p99 every single
+  // solve is timed too (clock overhead, calibrated below, taken off), smallest
+  // over the sweeps per QP. Last, the measure of the earlier version of this
+  // bench: each QP solved kReps times in a row (branch predictors learn that
+  // QP), the block timed, smallest over the sweeps.
+  const int kSweeps = 9, kBlock = 50, kReps = 20;
   const std::size_t nblocks = (nq + kBlock - 1) / kBlock;
-  std::vector<double> block_s(nblocks, 1e300), block_ref_s(nblocks, 1e300);
-  std::vector<double> t_us(nq, 1e300), t_ref_us(nq, 1e300), rep_us(nq, 1e300), rep_ref_us(nq, 1e300);
-  const int kReps = 20;
+  std::vector<std::vector<double>> block_s(kSolvers, std::vector<double>(nblocks, 1e300));
+  std::vector<std::vector<double>> t_us(kSolvers, std::vector<double>(nq, 1e300)), rep_us = t_us;
   double sink = 0.0, total_rows = 0.0;
   int max_rows = 0, active = 0, infeasible = 0;
-  std::vector<online::DenseQp2dResult> results(nq);
-  const online::DenseQp2dOptions opt;
   std::vector<double> overhead;
   for (int k = 0; k < 20001; ++k) {
     const double t0 = bench::Now();
     overhead.push_back(bench::Now() - t0);
   }
   const double clock_s = bench::Percentile(overhead, 0.5);
-  for (std::size_t k = 0; k < nq; ++k) results[k] = online::SolveDenseQp2d(qps[k].u_nom, qps[k].a, qps[k].b, box, opt);
+  std::vector<std::vector<online::DenseQp2dResult>> results(kSolvers, std::vector<online::DenseQp2dResult>(nq));
+  for (int w = 0; w < kSolvers; ++w)
+    for (std::size_t k = 0; k < nq; ++k) results[w][k] = solve(w, k);
   for (int sweep = 0; sweep < kSweeps; ++sweep) {
     for (std::size_t blk = 0; blk < nblocks; ++blk) {
       const std::size_t k0 = blk * kBlock, k1 = std::min(nq, k0 + kBlock);
-      double t0 = bench::Now();
-      for (std::size_t k = k0; k < k1; ++k)
-        sink += online::SolveDenseQp2d(qps[k].u_nom, qps[k].a, qps[k].b, box, opt).u.x();
-      block_s[blk] = std::min(block_s[blk], bench::Now() - t0);
-      t0 = bench::Now();
-      for (std::size_t k = k0; k < k1; ++k)
-        sink += bench::seidel_reference::SolveDenseQp2d(qps[k].u_nom, qps[k].a, qps[k].b, box, opt).u.x();
-      block_ref_s[blk] = std::min(block_ref_s[blk], bench::Now() - t0);
+      for (int w = 0; w < kSolvers; ++w) {
+        const double t0 = bench::Now();
+        for (std::size_t k = k0; k < k1; ++k) sink += solve(w, k).u.x();
+        block_s[w][blk] = std::min(block_s[w][blk], bench::Now() - t0);
+      }
+    }
+    for (int w = 0; w < kSolvers; ++w) {
+      for (std::size_t k = 0; k < nq; ++k) {
+        const double t0 = bench::Now();
+        sink += solve(w, k).u.x();
+        t_us[w][k] = std::min(t_us[w][k], (bench::Now() - t0 - clock_s) * 1e6);
+      }
     }
     for (std::size_t k = 0; k < nq; ++k) {
-      double t0 = bench::Now();
-      sink += online::SolveDenseQp2d(qps[k].u_nom, qps[k].a, qps[k].b, box, opt).u.x();
-      t_us[k] = std::min(t_us[k], (bench::Now() - t0 - clock_s) * 1e6);
-    }
-    for (std::size_t k = 0; k < nq; ++k) {
-      double t0 = bench::Now();
-      sink += bench::seidel_reference::SolveDenseQp2d(qps[k].u_nom, qps[k].a, qps[k].b, box, opt).u.x();
-      t_ref_us[k] = std::min(t_ref_us[k], (bench::Now() - t0 - clock_s) * 1e6);
-    }
-    for (std::size_t k = 0; k < nq; ++k) {
-      const Qp& q = qps[k];
-      double t0 = bench::Now();
-      for (int r = 0; r < kReps; ++r) sink += online::SolveDenseQp2d(q.u_nom, q.a, q.b, box, opt).u.x();
-      rep_us[k] = std::min(rep_us[k], (bench::Now() - t0) / kReps * 1e6);
-      t0 = bench::Now();
-      for (int r = 0; r < kReps; ++r)
-        sink += bench::seidel_reference::SolveDenseQp2d(q.u_nom, q.a, q.b, box, opt).u.x();
-      rep_ref_us[k] = std::min(rep_ref_us[k], (bench::Now() - t0) / kReps * 1e6);
+      for (int w = 0; w < kSolvers; ++w) {
+        const double t0 = bench::Now();
+        for (int r = 0; r < kReps; ++r) sink += solve(w, k).u.x();
+        rep_us[w][k] = std::min(rep_us[w][k], (bench::Now() - t0) / kReps * 1e6);
+      }
     }
   }
-  double rep_mean = 0.0, rep_ref_mean = 0.0;
-  for (std::size_t k = 0; k < nq; ++k) rep_mean += rep_us[k] / nq, rep_ref_mean += rep_ref_us[k] / nq;
-  double sum_s = 0.0, sum_ref_s = 0.0;
-  for (std::size_t blk = 0; blk < nblocks; ++blk) sum_s += block_s[blk], sum_ref_s += block_ref_s[blk];
-  const double mean = sum_s / nq * 1e6, mean_ref = sum_ref_s / nq * 1e6;
-  // Both solvers must give the same point (exact methods; rounding apart).
-  double max_du = 0.0, max_df = 0.0, max_kkt = 0.0;
-  int status_mismatch = 0;
+  double mean[kSolvers], rep_mean[kSolvers];
+  for (int w = 0; w < kSolvers; ++w) {
+    double sum_s = 0.0;
+    for (double t : block_s[w]) sum_s += t;
+    mean[w] = sum_s / nq * 1e6;
+    rep_mean[w] = 0.0;
+    for (double t : rep_us[w]) rep_mean[w] += t / nq;
+  }
+  // Every solver must give the same point (exact methods; rounding apart).
+  double max_du[kSolvers] = {}, max_df[kSolvers] = {}, max_kkt = 0.0;
+  int status_mismatch[kSolvers] = {};
   for (std::size_t k = 0; k < nq; ++k) {
     const Qp& q = qps[k];
-    const auto ref = bench::seidel_reference::SolveDenseQp2d(q.u_nom, q.a, q.b, box, opt);
-    const online::DenseQp2dResult& res = results[k];
-    status_mismatch += ref.status != res.status;
-    max_du = std::max(max_du, (ref.u - res.u).lpNorm<Eigen::Infinity>());
-    const double f = 0.5 * (res.u - q.u_nom).squaredNorm(), f_ref = 0.5 * (ref.u - q.u_nom).squaredNorm();
-    max_df = std::max(max_df, std::abs(f - f_ref) / (1.0 + f_ref));
+    const online::DenseQp2dResult& res = results[0][k];
+    const double f = 0.5 * (res.u - q.u_nom).squaredNorm();
+    for (int w = 1; w < kSolvers; ++w) {
+      const online::DenseQp2dResult& ref = results[w][k];
+      status_mismatch[w] += ref.status != res.status;
+      max_du[w] = std::max(max_du[w], (ref.u - res.u).lpNorm<Eigen::Infinity>());
+      const double f_ref = 0.5 * (ref.u - q.u_nom).squaredNorm();
+      max_df[w] = std::max(max_df[w], std::abs(f - f_ref) / (1.0 + f_ref));
+    }
     if (res.status == Status::kSolved) max_kkt = std::max(max_kkt, res.kkt_residual);
     total_rows += q.a.size();
     max_rows = std::max(max_rows, static_cast<int>(q.a.size()));
@@ -142,25 +166,25 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "per-agent QP (6.24), fixed scene, N = %d, %d steps: %zu QPs, rows mean %.1f max %d, "
-      "%d with active constraints, %d infeasible (fallback), controller fallbacks %d\n",
-      n, steps, nq, total_rows / nq, max_rows, active, infeasible, fallbacks);
+      "%d with active constraints, %d infeasible (fallback), controller fallbacks %d; max KKT residual %.2e\n",
+      n, steps, nq, total_rows / nq, max_rows, active, infeasible, fallbacks, max_kkt);
   std::printf(
-      "  exact 2-D solver (working set): mean %.3f us per QP (%d sweeps, blocks of %d QPs, min per block); "
-      "single solves p50 %.3f us, p99 %.3f us (clock overhead %.3f us taken off)\n",
-      mean, kSweeps, kBlock, bench::Percentile(t_us, 0.5), bench::Percentile(t_us, 0.99), clock_s * 1e6);
-  std::printf(
-      "  previous solver (Seidel, index order, same run): mean %.3f us per QP; single solves p50 %.3f us, p99 %.3f "
-      "us\n",
-      mean_ref, bench::Percentile(t_ref_us, 0.5), bench::Percentile(t_ref_us, 0.99));
-  std::printf(
-      "  ratio previous/current (mean) %.2fx; agreement: max |u - u_prev|inf %.2e, "
-      "max |f - f_prev|/(1+f_prev) %.2e, status mismatches %d; max KKT residual %.2e\n",
-      mean_ref / mean, max_du, max_df, status_mismatch, max_kkt);
-  std::printf(
-      "  same QP %d times in a row (the earlier bench's measure): current mean %.3f us, p99 %.3f us; previous mean "
-      "%.3f us, p99 %.3f us; ratio %.2fx\n",
-      kReps, rep_mean, bench::Percentile(rep_us, 0.99), rep_ref_mean, bench::Percentile(rep_ref_us, 0.99),
-      rep_ref_mean / rep_mean);
+      "  (mean: %d sweeps, blocks of %d QPs in sequence, min per block; p50/p99: single solves, clock "
+      "overhead %.3f us taken off; goal: mean <= 0.2 us in sequence)\n",
+      kSweeps, kBlock, clock_s * 1e6);
+  for (int w = 0; w < kSolvers; ++w) {
+    std::printf(
+        "  [%d] %s: mean %.3f us per QP in sequence; p50 %.3f us, p99 %.3f us; same QP %d times in a row "
+        "%.3f us",
+        w, names[w], mean[w], bench::Percentile(t_us[w], 0.5), bench::Percentile(t_us[w], 0.99), kReps, rep_mean[w]);
+    if (w > 0)
+      std::printf(
+          "; ratio [%d]/[0] (mean) %.2fx; agreement with [0]: max |du|inf %.2e, max |df|/(1+f) %.2e, "
+          "status mismatches %d",
+          w, mean[w] / mean[0], max_du[w], max_df[w], status_mismatch[w]);
+    std::printf("\n");
+  }
+  const std::vector<online::DenseQp2dResult>& current = results[0];
 
   // cvxopt on a sample of the same QPs (every k-th, 200 in all).
   const std::string dir = (std::filesystem::temp_directory_path() / "concord_bench_qp_per_agent").string();
@@ -215,13 +239,13 @@ int main(int argc, char** argv) {
       double obj, t, viol;
       int iters;
       ss >> name >> status >> obj >> t >> iters >> viol;
-      const online::DenseQp2dResult& ours = results[picked[k]];
+      const online::DenseQp2dResult& ours = current[picked[k]];
       const double f_ours = 0.5 * (ours.u - qps[picked[k]].u_nom).squaredNorm();
       if (status != "optimal") ++not_optimal;
       if (ours.status == Status::kSolved)
         max_rel = std::max(max_rel, std::abs(obj - f_ours) / std::max(1e-12, std::abs(f_ours) + 1e-9));
       cv_t.push_back(t * 1e6);
-      ours_sum += t_us[picked[k]];
+      ours_sum += t_us[0][picked[k]];
       ++k;
     }
     pclose(pipe);

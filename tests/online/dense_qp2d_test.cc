@@ -176,6 +176,37 @@ TEST(DenseQp2d, MatchesEnumerationWithManyRows) {
   EXPECT_GT(feasible, 40);
 }
 
+// The rows as three arrays (HalfPlanes, the controller's layout) run the
+// same algorithm: the same bits as Vector2d rows, feasible or not, with the
+// symmetric box and with general bounds.
+TEST(DenseQp2d, ArrayRowsGiveTheSameBitsAsVectorRows) {
+  std::mt19937_64 rng(77);
+  int infeasible = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Instance q = RandomInstance(rng, 40);
+    std::vector<double> ax, ay;
+    for (const Eigen::Vector2d& a : q.a) ax.push_back(a.x()), ay.push_back(a.y());
+    const HalfPlanes rows(ax, ay, q.b);
+    const Eigen::Vector2d lower(-q.box.x(), -0.5 * q.box.y());
+    for (int bounds = 0; bounds < 2; ++bounds) {
+      const DenseQp2dResult r =
+          bounds == 0 ? SolveDenseQp2d(q.u_nom, q.a, q.b, q.box) : SolveDenseQp2d(q.u_nom, q.a, q.b, lower, q.box, {});
+      const DenseQp2dResult s =
+          bounds == 0 ? SolveDenseQp2d(q.u_nom, rows, q.box) : SolveDenseQp2d(q.u_nom, rows, lower, q.box, {});
+      ASSERT_EQ(r.status, s.status) << "trial " << trial;
+      EXPECT_EQ(r.u, s.u) << "trial " << trial;
+      EXPECT_EQ(r.slack, s.slack) << "trial " << trial;
+      EXPECT_EQ(r.kkt_residual, s.kkt_residual) << "trial " << trial;
+      EXPECT_EQ(r.active[0], s.active[0]) << "trial " << trial;
+      EXPECT_EQ(r.active[1], s.active[1]) << "trial " << trial;
+      infeasible += r.status != Status::kSolved;
+    }
+  }
+  EXPECT_GT(infeasible, 500);
+  const std::vector<double> two = {1.0, 2.0}, one = {1.0};
+  EXPECT_EQ(SolveDenseQp2d({0.0, 0.0}, HalfPlanes(two, one, two), {1.0, 1.0}).status, Status::kInvalidInput);
+}
+
 TEST(DenseQp2d, UnconstrainedAndBoxOnly) {
   const std::vector<Eigen::Vector2d> a;
   const std::vector<double> b;

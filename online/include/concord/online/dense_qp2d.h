@@ -19,6 +19,11 @@
 // (past 24 working rows it continues in plain index order), no allocation, no
 // throw.
 //
+// The passes are written for the machine: no branch on the sign of a row's
+// violation (about half the rows are violated at the box point on the ZBF
+// scenes, which no branch predictor guesses), and the rows may come as three
+// arrays (HalfPlanes, the layout ZbfRows writes) as well as Vector2d normals.
+//
 // When the half-planes and the box have no common point the solver falls back
 // (documented, never silent) to the minimal-slack relaxation with the box kept
 // hard: with â_k = a_k/‖a_k‖, b̂_k = b_k/‖a_k‖ it finds
@@ -75,6 +80,16 @@ struct DenseQp2dResult {
   static constexpr int kNone = -1000;
 };
 
+// The half-planes a_kᵀu ≤ b_k as three arrays of one length m (structure of
+// arrays, a_k = (ax[k], ay[k]); the layout ZbfRows writes). A length mismatch
+// is invalid input. (No default constructor: a braced `{}` argument keeps
+// meaning the AoS rows of the calls below.)
+struct HalfPlanes {
+  HalfPlanes(std::span<const double> ax_, std::span<const double> ay_, std::span<const double> b_)
+      : ax(ax_), ay(ay_), b(b_) {}
+  std::span<const double> ax, ay, b;
+};
+
 // Solves the QP above. `a` and `b` have the same length m (m may be 0);
 // `box` holds (box_x, box_y) ≥ 0. Never allocates, never throws.
 DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a,
@@ -89,5 +104,12 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eig
 DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eigen::Vector2d> a,
                                std::span<const double> b, const Eigen::Vector2d& lower, const Eigen::Vector2d& upper,
                                const DenseQp2dOptions& options) noexcept;
+
+// The same two problems with the rows in structure-of-arrays layout (the same
+// algorithm and the same bits as the calls above on the same rows).
+DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, const HalfPlanes& rows, const Eigen::Vector2d& box,
+                               const DenseQp2dOptions& options = {}) noexcept;
+DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, const HalfPlanes& rows, const Eigen::Vector2d& lower,
+                               const Eigen::Vector2d& upper, const DenseQp2dOptions& options) noexcept;
 
 }  // namespace concord::online
