@@ -69,12 +69,16 @@ function(concord_module name)
   target_link_libraries(concord_${name} PUBLIC ${M_PUBLIC_DEPS} PRIVATE ${M_PRIVATE_DEPS} $<BUILD_INTERFACE:concord_warnings>)
 endfunction()
 
+# Reading and writing files safely, shared by every reader and writer: the
+# input limits, the one input error (with its field), bounded reading, and
+# atomic writing (temporary file, then rename). The standard library only.
+concord_module(io)
 concord_module(models PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS Boost::headers)
 # The gains contract (typed gains, certificates re-checked with Eigen, the
 # one gains-file reader): shared by design (which writes) and online (which
 # reads), with no optimisation library and no YAML.
-concord_module(gains PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS nlohmann_json::nlohmann_json)
-concord_module(design PUBLIC_DEPS concord::models concord::gains Eigen3::Eigen
+concord_module(gains PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS concord::io nlohmann_json::nlohmann_json)
+concord_module(design PUBLIC_DEPS concord::models concord::gains concord::io Eigen3::Eigen
                PRIVATE_DEPS PkgConfig::IPOPT NLopt::nlopt Ceres::ceres)
 target_compile_definitions(concord_design PRIVATE CONCORD_VERSION="${PROJECT_VERSION}")
 concord_module(online PUBLIC_DEPS concord::models concord::gains Eigen3::Eigen
@@ -82,7 +86,7 @@ concord_module(online PUBLIC_DEPS concord::models concord::gains Eigen3::Eigen
 # Calls between the online library's own functions (the per-step hot path)
 # need not go through the PLT: nothing interposes them.
 target_compile_options(concord_online PRIVATE -fno-semantic-interposition)
-concord_module(problems PUBLIC_DEPS concord::models concord::design concord::online nlohmann_json::nlohmann_json
+concord_module(problems PUBLIC_DEPS concord::io concord::models concord::design concord::online nlohmann_json::nlohmann_json
                PRIVATE_DEPS concord_yaml_cpp Boost::headers)
 target_compile_definitions(concord_problems PRIVATE CONCORD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
@@ -117,7 +121,7 @@ if(CONCORD_BUILD_TESTS)
   set_target_properties(concord_test_support PROPERTIES LINKER_LANGUAGE CXX)
   # Tests may reach private helpers as "design/src/internal/<name>.h".
   target_include_directories(concord_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(concord_test_support PUBLIC Eigen3::Eigen GTest::gtest concord_warnings)
+  target_link_libraries(concord_test_support PUBLIC Eigen3::Eigen GTest::gtest nlohmann_json::nlohmann_json concord_warnings)
   target_compile_definitions(concord_test_support PUBLIC
     CONCORD_DATA_DIR="${CONCORD_DATA_DIR}"
     CONCORD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -184,13 +188,13 @@ endif()
 
 # ---- install and package -------------------------------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS concord_models concord_gains concord_design concord_online concord_problems
+install(TARGETS concord_io concord_models concord_gains concord_design concord_online concord_problems
         EXPORT concordTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS concord RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(m models gains design online problems)
+foreach(m io models gains design online problems)
   install(DIRECTORY ${m}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/problems/data)

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "concord/gains/gains_file.h"
+#include "concord/io/atomic_file.h"
 
 #ifndef CONCORD_VERSION
 #define CONCORD_VERSION "unknown"
@@ -14,13 +15,8 @@
 namespace concord::design {
 namespace {
 
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot write the gains file '" + path + "'");
-  f << text;
-  f.close();
-  if (!f) throw std::runtime_error("cannot write the gains file '" + path + "'");
-}
+// Complete or absent: a temporary file, then rename (io/atomic_file.h).
+void WriteText(const std::string& path, const std::string& text) { io::WriteFileAtomically(path, text); }
 
 }  // namespace
 

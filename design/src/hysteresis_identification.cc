@@ -7,6 +7,10 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
+
+#include "concord/io/input_error.h"
+#include "concord/io/input_file.h"
 
 namespace concord::design {
 namespace {
@@ -168,52 +172,92 @@ HysteresisIdentificationResult IdentifyBacklashHysteresis(const Eigen::Ref<const
   return r;
 }
 
+namespace {
+
+std::string Trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t");
+  if (first == std::string::npos) return "";
+  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
+}
+
+std::vector<std::string> Cells(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) out.push_back(Trim(cell));
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+// A cell that is a number, or false. ERANGE with a finite value is an
+// underflow: a subnormal number (or 0), which is the number written.
+bool ParseCell(const std::string& cell, double* v) {
+  if (cell.empty()) return false;
+  char* end = nullptr;
+  *v = std::strtod(cell.c_str(), &end);
+  return end == cell.c_str() + cell.size();
+}
+
+}  // namespace
+
 HysteresisRecord ReadHysteresisRecordCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
-  std::vector<double> t, w, u;
+  static const char* const kNames[3] = {"t", "omega", "u"};
+  const std::string text = io::ReadInputFile(path, "identification record");
+  io::CheckText(text, path);
+  std::vector<double> cols[3];
+  int column_of[3] = {0, 1, 2};  // file column of t, omega, u
+  std::istringstream in(text);
   std::string line;
   int line_no = 0;
   bool first_content = true;
+  auto fail = [&](const std::string& what) {
+    const std::string where = path + ":" + std::to_string(line_no);
+    throw io::InputError::At(where, where + ": " + what);
+  };
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    const auto first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::vector<double> vals;
-    std::stringstream ss(line);
-    std::string cell;
-    bool numeric = true;
-    while (std::getline(ss, cell, ',')) {
-      try {
-        std::size_t used = 0;
-        const double v = std::stod(cell, &used);
-        if (cell.find_first_not_of(" \t", used) != std::string::npos) numeric = false;
-        vals.push_back(v);
-      } catch (const std::exception&) {
-        numeric = false;
+    const std::string trimmed = Trim(line);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    const std::vector<std::string> cells = Cells(line);
+    double v[3] = {0, 0, 0};
+    bool numeric = cells.size() == 3;
+    for (size_t k = 0; numeric && k < 3; ++k) numeric = ParseCell(cells[k], &v[k]);
+    if (first_content && !numeric) {
+      // The header (optional): the names t, omega, u, in any order.
+      first_content = false;
+      if (cells.size() != 3)
+        fail("a header names the 3 columns t, omega, u, got " + std::to_string(cells.size()) + " names");
+      bool seen[3] = {false, false, false};
+      for (int k = 0; k < 3; ++k) {
+        int which = -1;
+        for (int q = 0; q < 3; ++q)
+          if (cells[k] == kNames[q]) which = q;
+        if (which < 0) fail("unknown column '" + cells[k] + "' in the header (the columns are t, omega, u)");
+        if (seen[which]) fail("column '" + cells[k] + "' named twice in the header");
+        seen[which] = true;
+        column_of[which] = k;
       }
-    }
-    if (!numeric) {
-      if (first_content) {
-        first_content = false;  // the header
-        continue;
-      }
-      throw std::invalid_argument(path + ":" + std::to_string(line_no) + ": expects three numbers t,omega,u");
+      continue;
     }
     first_content = false;
-    if (vals.size() != 3) {
-      throw std::invalid_argument(path + ":" + std::to_string(line_no) + ": expects 3 columns t,omega,u, got " +
-                                  std::to_string(vals.size()));
+    if (cells.size() != 3) fail("expects 3 columns t,omega,u, got " + std::to_string(cells.size()));
+    for (int q = 0; q < 3; ++q) {
+      const std::string& cell = cells[column_of[q]];
+      double x = 0.0;
+      if (!ParseCell(cell, &x)) fail("column " + std::string(kNames[q]) + ": expects a number, got '" + cell + "'");
+      if (!std::isfinite(x))
+        fail("column " + std::string(kNames[q]) +
+             ": must be finite (NaN, Inf and numbers too large for a double "
+             "are not), got '" +
+             cell + "'");
+      cols[q].push_back(x);
     }
-    t.push_back(vals[0]);
-    w.push_back(vals[1]);
-    u.push_back(vals[2]);
   }
   HysteresisRecord r;
-  r.t = Eigen::Map<Eigen::VectorXd>(t.data(), static_cast<Eigen::Index>(t.size()));
-  r.omega = Eigen::Map<Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size()));
-  r.u = Eigen::Map<Eigen::VectorXd>(u.data(), static_cast<Eigen::Index>(u.size()));
+  r.t = Eigen::Map<Eigen::VectorXd>(cols[0].data(), static_cast<Eigen::Index>(cols[0].size()));
+  r.omega = Eigen::Map<Eigen::VectorXd>(cols[1].data(), static_cast<Eigen::Index>(cols[1].size()));
+  r.u = Eigen::Map<Eigen::VectorXd>(cols[2].data(), static_cast<Eigen::Index>(cols[2].size()));
   return r;
 }
 

@@ -11,6 +11,12 @@
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
+#include <vector>
+
+#include "concord/io/atomic_file.h"
+#include "concord/io/input_error.h"
+#include "concord/io/input_file.h"
+#include "concord/io/input_limits.h"
 
 namespace concord::design {
 namespace {
@@ -24,6 +30,8 @@ class LineReader {
     std::string line;
     while (std::getline(in_, line)) {
       ++line_number_;
+      // NUL and control bytes would silently cut a number short (strtod stops there).
+      if (const io::TextProblem bad = io::FindTextProblem(line); bad.found) Fail(io::DescribeTextProblem(bad));
       tokens.clear();
       std::string cur;
       for (char ch : line) {
@@ -41,11 +49,13 @@ class LineReader {
   }
 
   [[noreturn]] void Fail(const std::string& what) const {
-    throw std::invalid_argument(source_ + " line " + std::to_string(line_number_) + ": " + what);
+    throw io::InputError::At(source_ + ":" + std::to_string(line_number_),
+                             source_ + " line " + std::to_string(line_number_) + ": " + what);
   }
   [[noreturn]] void FailEof(const std::string& what) const {
-    throw std::invalid_argument(source_ + " line " + std::to_string(line_number_ + 1) + ": unexpected end of file, " +
-                                what);
+    throw io::InputError::At(
+        source_ + ":" + std::to_string(line_number_ + 1),
+        source_ + " line " + std::to_string(line_number_ + 1) + ": unexpected end of file, " + what);
   }
 
   double Number(const std::string& token, const std::string& what) const {
@@ -119,6 +129,17 @@ SdpProblem ParseSdpa(std::istream& in, const std::string& source_name) {
       p.block_sizes.push_back(static_cast<int>(s));
     }
   }
+  // The dense storage the solver will need, before anything is allocated.
+  double dense = static_cast<double>(m) * static_cast<double>(m);
+  for (const int b : p.block_sizes) dense += b > 0 ? static_cast<double>(b) * b : -static_cast<double>(b);
+  if (8.0 * dense > io::kMaxSdpDenseBytes) {
+    std::ostringstream os;
+    os << "the blocks and the m×m Schur complement need " << std::setprecision(3) << 8.0 * dense / 1e9
+       << " GB as dense matrices, more than the limit of " << io::kMaxSdpDenseBytes / 1e9
+       << " GB (io::kMaxSdpDenseBytes)";
+    reader.Fail(os.str());
+  }
+  const int sizes_line = reader.line_number();
   // Objective vector (may span lines).
   std::vector<double> c;
   while (static_cast<long>(c.size()) < m) {
@@ -135,6 +156,10 @@ SdpProblem ParseSdpa(std::istream& in, const std::string& source_name) {
   p.F.assign(m + 1, SdpMatrix{});
 
   std::map<std::tuple<int, int, int, int>, double> seen;
+  // Rows of each block that some entry touches: a block declared larger than
+  // its entries cover has rows that are zero in every F_k.
+  std::vector<std::vector<bool>> touched(p.block_sizes.size());
+  for (size_t b = 0; b < p.block_sizes.size(); ++b) touched[b].assign(std::abs(p.block_sizes[b]), false);
   while (reader.Next(tok)) {
     if (tok[0][0] == '"' || tok[0][0] == '*') continue;
     if (tok.size() != 5) {
@@ -175,16 +200,30 @@ SdpProblem ParseSdpa(std::istream& in, const std::string& source_name) {
     }
     seen.emplace(key, v);
     if (v != 0.0) {
+      touched[b - 1][i - 1] = true;
+      touched[b - 1][j - 1] = true;
       p.F[k].entries.push_back(SdpEntry{static_cast<int>(b - 1), static_cast<int>(i - 1), static_cast<int>(j - 1), v});
     }
+  }
+  for (size_t b = 0; b < touched.size(); ++b) {
+    size_t missing = 0, first = 0;
+    for (size_t r = touched[b].size(); r-- > 0;)
+      if (!touched[b][r]) ++missing, first = r;
+    if (missing > 0)
+      throw io::InputError::At(
+          source_name + ":" + std::to_string(sizes_line),
+          source_name + " line " + std::to_string(sizes_line) + ": block " + std::to_string(b + 1) + " of size " +
+              std::to_string(touched[b].size()) + " has " + std::to_string(missing) +
+              " row(s) (the first: " + std::to_string(first + 1) +
+              ") with no non-zero entry in any F_k, so F(y) is singular for every y: the size does not fit the "
+              "entries given");
   }
   for (SdpMatrix& M : p.F) M.Canonicalize();
   return p;
 }
 
 SdpProblem ReadSdpaFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("cannot open SDPA file '" + path + "'");
+  std::istringstream in(io::ReadInputFile(path, "SDPA file"));
   return ParseSdpa(in, path);
 }
 
@@ -211,10 +250,9 @@ void WriteSdpa(const SdpProblem& problem, std::ostream& out, const std::string& 
 }
 
 void WriteSdpaFile(const SdpProblem& problem, const std::string& path, const std::string& comment) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write SDPA file '" + path + "'");
+  std::ostringstream out;
   WriteSdpa(problem, out, comment);
-  if (!out) throw std::runtime_error("error while writing SDPA file '" + path + "'");
+  io::WriteFileAtomically(path, out.str());
 }
 
 }  // namespace concord::design

@@ -80,7 +80,15 @@ CertificateCheck CheckCertificate(const IsmcGains& g) {
   try {
     data.Validate();
   } catch (const std::invalid_argument& e) {
-    return Failed(c, "/certificate", e.what());
+    // The field the data's message is about (Theorem21Data::Validate names it).
+    const std::string what = e.what();
+    const std::string field = what.find("M B") != std::string::npos || what.find(" M ") != std::string::npos
+                                  ? "/gains/M"
+                              : what.find("epsilon") != std::string::npos ? "/gains/epsilon"
+                              : what.find("tau_max") != std::string::npos ? "/gains/tau_max"
+                              : what.find("lambdas") != std::string::npos ? "/certificate/laplacian_eigenvalues"
+                                                                          : "/certificate/plant";
+    return Failed(c, field, what);
   }
   const int n = data.n(), m = data.m();
   if (!SizeIs(g.K, m, n))

@@ -1,8 +1,10 @@
 #include "concord/gains/gains_file.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <complex>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +14,9 @@
 #include <sstream>
 #include <utility>
 #include <vector>
+
+#include "concord/io/input_file.h"
+#include "concord/io/input_limits.h"
 
 namespace concord::gains {
 namespace {
@@ -163,8 +168,9 @@ bool ReadHeader(const json& root, const char* kind) {
            "written by a newer Concord: schema_version " + Brief(v) + ", this reader supports " + supported);
   if (major < kSchemaMajor)
     Refuse(GainsStatus::kUnsupportedVersion, "/schema_version",
-           "schema_version " + Brief(v) + " has no re-checkable certificate; this reader supports " + supported +
-               " (re-run `concord design PROBLEM -o FILE`)");
+           "schema_version " + Brief(v) +
+               (major < 2 ? " has no re-checkable certificate" : " carries no content digest") +
+               "; this reader supports " + supported + " (re-run `concord design PROBLEM -o FILE`)");
   if (!root.contains("controller_kind"))
     Refuse(GainsStatus::kMissingField, "/controller_kind", std::string("missing (required: \"") + kind + "\")");
   if (root["controller_kind"] != kind)
@@ -173,12 +179,27 @@ bool ReadHeader(const json& root, const char* kind) {
   return minor > kSchemaMinor;
 }
 
+// "YYYY-MM-DDTHH:MM:SSZ", as the writer stamps it.
+bool IsUtcStamp(const std::string& s) {
+  static const char pattern[] = "dddd-dd-ddTdd:dd:ddZ";
+  if (s.size() != sizeof pattern - 1) return false;
+  for (size_t i = 0; i < s.size(); ++i)
+    if (pattern[i] == 'd' ? !std::isdigit(static_cast<unsigned char>(s[i])) : s[i] != pattern[i]) return false;
+  return true;
+}
+
 Provenance ReadProvenance(Object o) {
   Provenance p;
   p.problem = o.String("problem");
   p.problem_source = o.String("problem_source");
   p.concord_version = o.String("concord_version");
   p.created_utc = o.String("created_utc");
+  if (!IsUtcStamp(p.created_utc))
+    Refuse(GainsStatus::kWrongType, o.Sub("created_utc"),
+           "expects a UTC time \"YYYY-MM-DDTHH:MM:SSZ\", got " + Brief(json(p.created_utc)));
+  for (const char* key : {"problem", "concord_version"})
+    if (o.Find(key)->get_ref<const std::string&>().empty())
+      Refuse(GainsStatus::kWrongType, o.Sub(key), "expects a non-empty string");
   o.Finish();
   return p;
 }
@@ -252,15 +273,88 @@ std::string Text(const ordered& v) {
   return out + "\n";
 }
 
-// The file's own verdict: it must say passed.
-void ReadMargins(Object o) {
+// The margins the file states: its verdict, which must say passed, and the
+// numbers, which must be the ones the re-check computes (CheckMarginsAgree).
+struct StoredMargins {
+  json worst;   // a number, or null for a non-finite margin
+  json blocks;  // name → number or null
+};
+
+StoredMargins ReadMargins(Object o) {
   const json& passed = o.At("passed");
   if (!passed.is_boolean()) Refuse(GainsStatus::kWrongType, o.Sub("passed"), "expects true or false");
   if (!passed.get<bool>())
     Refuse(GainsStatus::kCertificateFailed, o.Sub("passed"), "the file's own certificate says it failed");
-  o.Find("worst");
-  o.Find("blocks");
+  StoredMargins m;
+  m.worst = o.At("worst");
+  if (!m.worst.is_null()) Object::NumberAt(m.worst, o.Sub("worst"));
+  m.blocks = o.At("blocks");
+  if (!m.blocks.is_object())
+    Refuse(GainsStatus::kWrongType, o.Sub("blocks"), "expects an object of margins by block, got " + Brief(m.blocks));
+  for (const auto& item : m.blocks.items())
+    if (!item.value().is_null()) Object::NumberAt(item.value(), o.Sub("blocks") + "/" + PointerToken(item.key()));
   o.Finish();
+  return m;
+}
+
+// The stated margins agree with the recomputed ones, to 1e-9 relative plus
+// 1e-12 absolute (the same doubles give the same eigenvalues up to rounding;
+// a margin may be as small as 1e-8): a file whose numbers contradict its own
+// gains and variables is refused, even when the gains are certified by them,
+// since something in it was changed after it was written.
+void CheckMarginsAgree(const StoredMargins& stored, const CertificateCheck& check) {
+  const std::string blocks = "/certificate/margins/blocks";
+  auto agree = [](const json& v, double x) {
+    if (v.is_null()) return !std::isfinite(x);
+    const double s = v.get<double>();
+    return std::isfinite(x) && std::abs(s - x) <= 1e-9 * std::max(std::abs(s), std::abs(x)) + 1e-12;
+  };
+  auto contradiction = [](const std::string& field, const std::string& what, const json& v, double x) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.10g", x);
+    Refuse(GainsStatus::kCertificateFailed, field,
+           "the file contradicts itself: its margin " + what + " is " + Brief(v) +
+               ", the stored gains and certificate variables give " + buf);
+  };
+  for (const auto& item : stored.blocks.items())
+    if (std::find(check.names.begin(), check.names.end(), item.key()) == check.names.end())
+      Refuse(GainsStatus::kCertificateFailed, blocks + "/" + PointerToken(item.key()),
+             "the file contradicts itself: the re-check has no block \"" + item.key() + "\"");
+  for (size_t i = 0; i < check.names.size(); ++i) {
+    const std::string field = blocks + "/" + PointerToken(check.names[i]);
+    if (!stored.blocks.contains(check.names[i]))
+      Refuse(GainsStatus::kCertificateFailed, field,
+             "the file contradicts itself: no margin for the block \"" + check.names[i] + "\" it is checked by");
+    const json& v = stored.blocks.at(check.names[i]);
+    if (!agree(v, check.margins[i])) contradiction(field, check.names[i], v, check.margins[i]);
+  }
+  if (!agree(stored.worst, check.worst))
+    contradiction("/certificate/margins/worst", "worst", stored.worst, check.worst);
+}
+
+// FNV-1a (64 bit) of the canonical JSON (sorted keys, no spaces, numbers as
+// nlohmann writes them) of everything but "digest": it detects a file
+// changed after it was written; it is no signature.
+std::string DigestOf(json root) {
+  root.erase("digest");
+  const std::string canonical = root.dump(-1, ' ', false, json::error_handler_t::replace);
+  std::uint64_t h = 14695981039346656037ull;
+  for (const char c : canonical) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+void CheckDigest(const json& root) {
+  const std::string want = DigestOf(root);
+  const std::string& got = root.at("digest").get_ref<const std::string&>();
+  if (got != want)
+    Refuse(GainsStatus::kDigestMismatch, "/digest",
+           "the file was changed after it was written: its content gives " + want + ", the file says " + Brief(got) +
+               " (write it again with `concord design PROBLEM -o FILE`)");
 }
 
 bool Close(double a, double b, double rel) {
@@ -316,6 +410,11 @@ GainsReadResult<Gains> WithCertificate(Gains g) {
 }
 
 json ParseRoot(std::string_view text) {
+  const io::NestingScan nesting = io::ScanJsonNesting(text, io::kMaxNestingDepth);
+  if (nesting.line_over_limit > 0)
+    Refuse(GainsStatus::kNotJson, "",
+           "line " + std::to_string(nesting.line_over_limit) + ": arrays and objects nested more than " +
+               std::to_string(io::kMaxNestingDepth) + " deep (the limit io::kMaxNestingDepth)");
   try {
     return json::parse(text.begin(), text.end());
   } catch (const json::exception& e) {
@@ -327,12 +426,13 @@ json ParseRoot(std::string_view text) {
   }
 }
 
-IsmcGains ReadIsmc(const json& root, const IsmcExpectation& expect) {
+IsmcGains ReadIsmc(const json& root, const IsmcExpectation& expect, StoredMargins* margins) {
   const bool allow_unknown = ReadHeader(root, kIsmcKind);
   Object top(root, "", allow_unknown);
   top.At("schema");
   top.At("schema_version");
   top.At("controller_kind");
+  top.String("digest");
   IsmcGains g;
   g.provenance = ReadProvenance(top.Child("provenance"));
   Object prob = top.Child("problem");
@@ -376,6 +476,11 @@ IsmcGains ReadIsmc(const json& root, const IsmcExpectation& expect) {
   if (!lambdas.is_array() || lambdas.empty())
     Refuse(GainsStatus::kWrongType, "/certificate/laplacian_eigenvalues",
            "expects a non-empty array of numbers, got " + Brief(lambdas));
+  if (static_cast<int>(lambdas.size()) > g.num_agents - 1)
+    Refuse(GainsStatus::kWrongSize, "/certificate/laplacian_eigenvalues",
+           "a graph of num_agents = " + std::to_string(g.num_agents) + " agents has at most " +
+               std::to_string(g.num_agents - 1) + " non-zero Laplacian eigenvalues, got " +
+               std::to_string(lambdas.size()));
   for (size_t i = 0; i < lambdas.size(); ++i)
     g.lambdas.push_back(Object::NumberAt(lambdas[i], "/certificate/laplacian_eigenvalues/" + std::to_string(i)));
   Object vars = cert.Child("variables");
@@ -396,7 +501,7 @@ IsmcGains ReadIsmc(const json& root, const IsmcExpectation& expect) {
     g.analysis.gamma2 = vars.Number("gamma2");
   }
   vars.Finish();
-  ReadMargins(cert.Child("margins"));
+  *margins = ReadMargins(cert.Child("margins"));
   cert.Finish();
   top.Finish();
 
@@ -422,12 +527,13 @@ IsmcGains ReadIsmc(const json& root, const IsmcExpectation& expect) {
   return g;
 }
 
-LqrConsensusGains ReadLqr(const json& root, const LqrConsensusExpectation& expect) {
+LqrConsensusGains ReadLqr(const json& root, const LqrConsensusExpectation& expect, StoredMargins* margins) {
   const bool allow_unknown = ReadHeader(root, kLqrConsensusKind);
   Object top(root, "", allow_unknown);
   top.At("schema");
   top.At("schema_version");
   top.At("controller_kind");
+  top.String("digest");
   LqrConsensusGains g;
   g.provenance = ReadProvenance(top.Child("provenance"));
   Object prob = top.Child("problem");
@@ -472,7 +578,7 @@ LqrConsensusGains ReadLqr(const json& root, const LqrConsensusExpectation& expec
     g.eigenvalues(i) = {e.Number("re"), e.Number("im")};
     e.Finish();
   }
-  ReadMargins(cert.Child("margins"));
+  *margins = ReadMargins(cert.Child("margins"));
   cert.Finish();
   top.Finish();
 
@@ -501,7 +607,12 @@ template <class Gains, class Expectation, class Read>
 GainsReadResult<Gains> ParseWith(std::string_view text, const Expectation& expect, Read read) {
   try {
     const json root = ParseRoot(text);
-    return WithCertificate(read(root, expect));
+    StoredMargins margins;
+    GainsReadResult<Gains> out = WithCertificate(read(root, expect, &margins));
+    if (out.status != GainsStatus::kOk) return out;
+    CheckMarginsAgree(margins, out.certificate);
+    CheckDigest(root);
+    return out;
   } catch (const Refusal& r) {
     return Refused<Gains>(r);
   } catch (const std::exception& e) {  // e.g. std::bad_alloc on a huge file
@@ -511,21 +622,31 @@ GainsReadResult<Gains> ParseWith(std::string_view text, const Expectation& expec
 
 template <class Gains>
 bool ReadText(const std::string& path, std::string* text, GainsReadResult<Gains>* failure) {
-  std::error_code ec;
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream buffer;
-  const bool regular = std::filesystem::is_regular_file(path, ec);
-  if (regular && in) buffer << in.rdbuf();
-  if (!regular || !in || in.bad()) {
+  try {
+    *text = io::ReadInputFile(path, "gains file");
+    return true;
+  } catch (const std::exception& e) {  // missing, a folder, unreadable, beyond the size limit
     failure->status = GainsStatus::kUnreadable;
-    failure->message = "cannot read the gains file '" + path + "'";
+    failure->message = e.what();
     return false;
   }
-  *text = buffer.str();
-  return true;
+}
+
+// The text with its digest last, computed from the text as the reader will parse it.
+std::string WithDigest(ordered j) {
+  j["digest"] = DigestOf(json::parse(Text(j)));
+  return Text(j);
 }
 
 }  // namespace
+
+std::string ContentDigest(std::string_view text) {
+  try {
+    return DigestOf(json::parse(text.begin(), text.end()));
+  } catch (const std::exception&) {
+    return "";
+  }
+}
 
 const char* GainsStatusWord(GainsStatus s) {
   switch (s) {
@@ -555,6 +676,8 @@ const char* GainsStatusWord(GainsStatus s) {
       return "mismatch";
     case GainsStatus::kCertificateFailed:
       return "certificate_failed";
+    case GainsStatus::kDigestMismatch:
+      return "digest_mismatch";
   }
   return "unknown";
 }
@@ -616,7 +739,7 @@ std::string FormatGains(const IsmcGains& g) {
                        {"tau_max", g.tau_max},
                        {"gamma", g.gamma}}},
                      {"certificate", cert}};
-  return Text(j);
+  return WithDigest(j);
 }
 
 std::string FormatGains(const LqrConsensusGains& g) {
@@ -637,7 +760,7 @@ std::string FormatGains(const LqrConsensusGains& g) {
                      {"problem", {{"num_agents", g.num_agents}, {"state_dim", g.n()}, {"input_dim", g.m()}}},
                      {"gains", {{"K", MatrixJson(g.K)}, {"c", g.c}}},
                      {"certificate", cert}};
-  return Text(j);
+  return WithDigest(j);
 }
 
 }  // namespace concord::gains

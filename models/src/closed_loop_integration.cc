@@ -59,6 +59,10 @@ ClosedLoopIntegrationResult IntegrateClosedLoop(ClosedLoopSystem& system, const 
   bool done = false;
   Eigen::VectorXd xs(x0.size());
   while (!done && !r.failure) {
+    if (o.stop_requested && o.stop_requested()) {
+      r.failure = RunFailure{RunStatus::kInterrupted, last_sample, -1, "interrupted before the horizon"};
+      break;
+    }
     if (steps_so_far() >= o.max_steps) {
       r.failure = RunFailure{RunStatus::kIterationLimit, integ.t_now(), -1, "step budget exhausted"};
       break;

@@ -18,6 +18,8 @@ const char* RunStatusWord(RunStatus s) {
       return "iteration_limit";
     case RunStatus::kNoCertifiedDesign:
       return "no_certified_design";
+    case RunStatus::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }

@@ -329,15 +329,26 @@ bool PrintedGain(const Problem& p) { return p.controller.at("gain") == "thesis";
 
 class Ch2Scenario final : public SampledScenario {
  public:
-  void Configure(const ScenarioInputs& in) override {
-    p_ = in.problem;
-    const Problem& p = *p_;
+  static void CheckEpsilon(double epsilon) {
+    if (!(epsilon >= 0.0 && epsilon < 1.0))
+      throw InputError("controller.epsilon", "the threshold of (2.10) must satisfy 0 ≤ ε < 1", std::to_string(epsilon));
+  }
+  // The checks of Configure that need no gains (ScenarioKind::check).
+  static void CheckProblem(const Problem& p) {
     if (p.model.at("history_value").get<double>() != 1.0)
       throw InputError("model.history_value", "the Chapter 2 simulator supports only 1 (φ ≡ x_i(0))",
                        std::to_string(p.model.at("history_value").get<double>()));
+    if (PrintedGain(p) && (!p.controller.contains("thesis_K") || !p.controller["thesis_K"].is_array()))
+      throw InputError("controller.thesis_K", "controller.gain = thesis needs the printed gain thesis_K", "absent");
+    if (p.controller.contains("epsilon") && p.controller["epsilon"].is_number())
+      CheckEpsilon(p.controller["epsilon"].get<double>());
+  }
+
+  void Configure(const ScenarioInputs& in) override {
+    p_ = in.problem;
+    const Problem& p = *p_;
+    CheckProblem(p);
     if (PrintedGain(p)) {
-      if (!p.controller.contains("thesis_K") || !p.controller["thesis_K"].is_array())
-        throw InputError("controller.thesis_K", "controller.gain = thesis needs the printed gain thesis_K", "absent");
       gain_.K = JsonToMatrix(p.controller["thesis_K"]);
       gain_.Psi = Eigen::MatrixXd::Identity(p.state_dim, p.state_dim);  // the thesis prints no Ψ
       gain_.condition = "thesis_printed";
@@ -359,9 +370,7 @@ class Ch2Scenario final : public SampledScenario {
     }
     const bool eps_given = p.controller.contains("epsilon") && p.controller["epsilon"].is_number();
     epsilon_ = eps_given ? p.controller["epsilon"].get<double>() : gain_.design_epsilon;
-    if (!(epsilon_ >= 0.0 && epsilon_ < 1.0))
-      throw InputError("controller.epsilon", "the threshold of (2.10) must satisfy 0 ≤ ε < 1",
-                       std::to_string(epsilon_));
+    CheckEpsilon(epsilon_);
     triggered_ = std::make_unique<Ch2Loop>(p, gain_, epsilon_, false);
     if (p.controller.at("periodic_comparison").get<bool>())
       periodic_ = std::make_unique<Ch2Loop>(p, gain_, epsilon_, true);
@@ -487,6 +496,7 @@ const bool kRegistered = RegisterScenario([] {
   k.gains = OfflineGains::kIsmc;
   k.uses_gains = [](const Problem& p) { return !PrintedGain(p); };
   k.make = [] { return std::make_unique<Ch2Scenario>(); };
+  k.check = Ch2Scenario::CheckProblem;
   k.text = Ch2Text;
   k.report_metrics = {"status",
                       "condition",

@@ -96,7 +96,8 @@ double Number(const nlohmann::json& j, const std::string& key, const std::string
   return j[key].get<double>();
 }
 
-Ch6Config ConfigureFrom(const Problem& p, const gains::LqrConsensusGains& g) {
+// The configuration but the gains (K, c), which Configure adds.
+Ch6Config ConfigureFrom(const Problem& p) {
   Ch6Config cfg;
   cfg.n = p.num_agents();
   if (p.state_dim != 4 || p.input_dim != 2)
@@ -140,9 +141,6 @@ Ch6Config ConfigureFrom(const Problem& p, const gains::LqrConsensusGains& g) {
   cfg.allow_unsafe_start = c.at("allow_unsafe_start").get<bool>();
   cfg.goal_tolerance = c.at("goal_tolerance").get<double>();
   cfg.pinning = p.graph.pinning().size() == cfg.n ? p.graph.pinning() : Eigen::VectorXd::Zero(cfg.n);
-
-  cfg.K = g.K;
-  cfg.c = g.c;
   return cfg;
 }
 
@@ -201,16 +199,24 @@ struct Sampler {
 class Ch6Scenario final : public SampledScenario {
  public:
   void Configure(const ScenarioInputs& in) override {
-    p_ = in.problem;
-    cfg_ = ConfigureFrom(*p_, *in.lqr_consensus_gains);
+    ConfigureProblem(*in.problem);
+    cfg_.K = in.lqr_consensus_gains->K;
+    cfg_.c = in.lqr_consensus_gains->c;
+    if (lqr_.Setup(cfg_.K, cfg_.c, p_->graph, cfg_.pinning, cfg_.offsets) != Status::kSolved)
+      throw InputError("controller", lqr_.message(), "");
+  }
+
+  // Everything Configure does but the gains: ScenarioKind::check runs this alone.
+  void ConfigureProblem(const Problem& problem) {
+    p_ = &problem;
+    cfg_ = ConfigureFrom(*p_);
+    Leader(*p_, 0.0);  // its size
     const int n = cfg_.n;
     if (zbf_.Setup(n, cfg_.zbf) != Status::kSolved) {
       const std::string& m = zbf_.message();
       if (m.find("sensing_radius_m") != std::string::npos) throw InputError("controller.sensing_radius", m, "");
       throw InputError("controller", m, "");
     }
-    if (lqr_.Setup(cfg_.K, cfg_.c, p_->graph, cfg_.pinning, cfg_.offsets) != Status::kSolved)
-      throw InputError("controller", lqr_.message(), "");
     pos_ = cfg_.p0;
     vel_ = cfg_.v0;
     u_nom_.assign(n, Eigen::Vector2d::Zero());
@@ -553,6 +559,7 @@ const bool kRegistered = RegisterScenario([] {
   k.report_title = "LQR consensus with ZBF-QP safety";
   k.gains = OfflineGains::kLqrConsensus;
   k.make = [] { return std::make_unique<Ch6Scenario>(); };
+  k.check = [](const Problem& p) { Ch6Scenario().ConfigureProblem(p); };
   k.text = Ch6Text;
   k.report_metrics = {"status",          "min_barrier",          "min_clearance", "qp_infeasible_steps",
                       "fallback_steps",  "final_tracking_error", "arrived",       "num_agents",

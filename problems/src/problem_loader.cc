@@ -7,7 +7,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "concord/io/input_file.h"
+#include "concord/io/input_limits.h"
 #include "concord/problems/scenario_registry.h"
+#include "concord/problems/scenario_runner.h"
+#include "internal/set_path.h"
+#include "internal/yaml_budget.h"
 #include "internal/yaml_validator.h"
 
 namespace concord::problems {
@@ -23,7 +28,10 @@ Schema TimeSchema() {
   s.Number("step_s", "sample period of a discrete-time model; control and output period of a continuous one, s")
       .Required()
       .Positive();
-  s.Int("steps", "number of steps (give this or horizon_s)").Min(1).DefaultDoc("horizon_s / step_s");
+  s.Int("steps", "number of steps (give this or horizon_s)")
+      .Min(1)
+      .Max(static_cast<double>(io::kMaxSteps))
+      .DefaultDoc("horizon_s / step_s");
   s.Number("horizon_s", "simulated time, s (give this or steps; a whole number of steps)")
       .Positive()
       .DefaultDoc("steps · step_s");
@@ -98,57 +106,25 @@ std::string KindOf(const YAML::Node& root, const char* section) {
 }
 
 // ---- --set ----------------------------------------------------------------
-struct PathToken {
-  std::string key;  // empty for an index
-  size_t index = 0;
-};
+using PathToken = internal::SetPathToken;
 
 std::vector<PathToken> ParsePath(const std::string& path, const std::string& text) {
-  std::vector<PathToken> tokens;
-  size_t i = 0;
-  auto bad = [&](const std::string& why) {
-    throw InputError("--set " + text + ": malformed path '" + path + "' (" + why +
-                     "; expected dot-separated names with [i] indices, e.g. agents[2].x0)");
-  };
-  if (path.empty()) bad("empty");
-  while (i < path.size()) {
-    if (path[i] == '[') {
-      const size_t close = path.find(']', i);
-      if (close == std::string::npos || close == i + 1) bad("unclosed or empty [");
-      const std::string num = path.substr(i + 1, close - i - 1);
-      for (char c : num)
-        if (c < '0' || c > '9') bad("index '" + num + "' is not a non-negative integer");
-      if (tokens.empty()) bad("an index needs a name before it");
-      tokens.push_back({"", static_cast<size_t>(std::stoul(num))});
-      i = close + 1;
-      if (i < path.size() && path[i] == '.') {
-        ++i;
-        if (i == path.size()) bad("ends with '.'");
-      }
-    } else {
-      size_t end = i;
-      while (end < path.size() && path[end] != '.' && path[end] != '[') ++end;
-      const std::string key = path.substr(i, end - i);
-      if (key.empty()) bad("empty name");
-      tokens.push_back({key, 0});
-      i = end;
-      if (i < path.size() && path[i] == '.') {
-        ++i;
-        if (i == path.size()) bad("ends with '.'");
-      }
-    }
-  }
-  return tokens;
+  return internal::ParseSetPath(path, text);
 }
 
 void ApplySet(YAML::Node& root, const SetOverride& set) {
   const std::vector<PathToken> tokens = ParsePath(set.path, set.text);
   YAML::Node value;
+  const std::string source = "--set " + set.text;
+  internal::CheckYamlBudget(set.value, source, set.path);
   try {
     value = YAML::Load(set.value);
   } catch (const YAML::Exception& e) {
-    throw InputError("--set " + set.text + ": value is not valid YAML flow: " + e.msg);
+    throw InputError::At(set.path, source + ": value is not valid YAML flow: " + e.msg);
   }
+  internal::ValidationContext value_ctx;
+  value_ctx.source = source;
+  internal::CheckDuplicateKeys(value_ctx, value, set.path);
   YAML::Node cur = root;
   std::string walked;
   for (size_t t = 0; t < tokens.size(); ++t) {
@@ -156,10 +132,12 @@ void ApplySet(YAML::Node& root, const SetOverride& set) {
     const bool last = t + 1 == tokens.size();
     if (tok.key.empty()) {
       if (!cur.IsSequence())
-        throw InputError("--set " + set.text + ": " + walked + " is not a list in the file, cannot index it");
+        throw InputError::At(set.path,
+                             "--set " + set.text + ": " + walked + " is not a list in the file, cannot index it");
       if (tok.index >= cur.size())
-        throw InputError("--set " + set.text + ": index " + std::to_string(tok.index) + " out of range (" + walked +
-                         " has " + std::to_string(cur.size()) + " entries)");
+        throw InputError::At(set.path, "--set " + set.text + ": index " + std::to_string(tok.index) +
+                                           " out of range (" + walked + " has " + std::to_string(cur.size()) +
+                                           " entries)");
       walked += "[" + std::to_string(tok.index) + "]";
       if (last) {
         cur[tok.index] = value;
@@ -169,8 +147,8 @@ void ApplySet(YAML::Node& root, const SetOverride& set) {
       }
     } else {
       if (cur.IsDefined() && !cur.IsNull() && !cur.IsMap())
-        throw InputError("--set " + set.text + ": " + (walked.empty() ? "top level" : walked) +
-                         " is not a map in the file");
+        throw InputError::At(set.path, "--set " + set.text + ": " + (walked.empty() ? "top level" : walked) +
+                                           " is not a map in the file");
       walked = walked.empty() ? tok.key : walked + "." + tok.key;
       if (last) {
         cur[tok.key] = value;
@@ -205,10 +183,10 @@ void CheckSetPath(const Schema& root, const SetOverride& set, const std::string&
         ++matrix_index_depth;
         continue;
       }
-      throw InputError("--set " + set.text + ": " + walked + " cannot be indexed (it is not a list)");
+      throw InputError::At(set.path, "--set " + set.text + ": " + walked + " cannot be indexed (it is not a list)");
     }
     if (schema == nullptr || matrix_index_depth > 0)
-      throw InputError("--set " + set.text + ": " + walked + " has no fields (it is not a map)");
+      throw InputError::At(set.path, "--set " + set.text + ": " + walked + " has no fields (it is not a map)");
     const Field* f = schema->Find(tok.key);
     const std::string here = walked.empty() ? tok.key : walked + "." + tok.key;
     if (f == nullptr) {
@@ -217,7 +195,8 @@ void CheckSetPath(const Schema& root, const SetOverride& set, const std::string&
       std::string extra;
       if (here.rfind("controller.", 0) == 0 || here.rfind("design.", 0) == 0)
         extra = " for controller kind '" + controller_kind + "'";
-      throw InputError("--set " + set.text + ": unknown field '" + here + "'" + extra + " (known here: " + known + ")");
+      throw InputError::At(
+          set.path, "--set " + set.text + ": unknown field '" + here + "'" + extra + " (known here: " + known + ")");
     }
     walked = here;
     field = f;
@@ -236,6 +215,10 @@ Problem Build(const YAML::Node& root, ValidationContext& ctx, const std::string&
   const std::string controller_kind = KindOf(root, "controller");
   const Schema schema = ProblemSchema(model_kind, controller_kind);
   nlohmann::json tree = internal::ValidateMap(ctx, root, schema, "");
+  // An absent design section is an empty one, so its required fields are missing.
+  if (!tree.contains("design"))
+    tree["design"] = internal::ValidateMap(ctx, YAML::Node(YAML::NodeType::Map),
+                                           FindControllerKind(controller_kind)->design, "design");
 
   Problem p;
   p.source = source;
@@ -257,6 +240,11 @@ Problem Build(const YAML::Node& root, ValidationContext& ctx, const std::string&
   } else {
     const double h = time["horizon_s"].get<double>();
     const double k = h / p.time.step_s;
+    if (!(k <= static_cast<double>(io::kMaxSteps)))
+      Fail(ctx, Child(time_node, "horizon_s"), "time.horizon_s",
+           "must be at most " + std::to_string(io::kMaxSteps) + " steps of step_s (the limit io::kMaxSteps)",
+           internal::Render(Child(time_node, "horizon_s")) + " / " + internal::Render(Child(time_node, "step_s")) +
+               " = " + internal::NumberText(k) + " steps");
     if (std::abs(k - std::round(k)) > 1e-9 * std::max(1.0, k) || std::round(k) < 1)
       Fail(ctx, Child(time_node, "horizon_s"), "time.horizon_s", "must be a whole number (≥ 1) of steps of step_s",
            std::to_string(h) + " / " + std::to_string(p.time.step_s) + " = " + std::to_string(k));
@@ -270,6 +258,10 @@ Problem Build(const YAML::Node& root, ValidationContext& ctx, const std::string&
   p.model = tree["model"];
   const YAML::Node agents_node = Child(root, "agents");
   if (tree["agents"].empty()) Fail(ctx, agents_node, "agents", "needs at least one agent", "an empty list");
+  if (tree["agents"].size() > static_cast<size_t>(io::kMaxAgents))
+    Fail(ctx, agents_node, "agents",
+         "at most " + std::to_string(io::kMaxAgents) + " agents (the limit io::kMaxAgents: the graph is stored dense)",
+         std::to_string(tree["agents"].size()));
   for (size_t i = 0; i < tree["agents"].size(); ++i) {
     const nlohmann::json& a = tree["agents"][i];
     AgentSpec agent;
@@ -378,7 +370,7 @@ Problem Build(const YAML::Node& root, ValidationContext& ctx, const std::string&
   const ControllerKind* ck = FindControllerKind(controller_kind);
   p.controller_kind = controller_kind;
   p.controller = tree["controller"];
-  p.design = tree.contains("design") ? tree["design"] : nlohmann::json::object();
+  p.design = tree["design"];
   p.output = tree["output"];
   for (const auto& [sym, bound] : ctx.dims) p.dims[sym] = bound.value;
 
@@ -412,24 +404,32 @@ Problem Build(const YAML::Node& root, ValidationContext& ctx, const std::string&
       break;
   }
   if (ck->check) ck->check(p);
+  // What the scenario's Configure refuses, refused here, named after the file.
+  try {
+    CheckScenarioProblem(p);
+  } catch (const InputError& e) {
+    throw InputError::At(e.field(), source + ": " + e.what());
+  }
   return p;
 }
 
 Problem LoadFromText(const std::string& text, const std::vector<std::string>& sets, const std::string& source) {
   ValidationContext ctx;
   ctx.source = source;
+  internal::CheckYamlBudget(text, source);
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                     ": YAML syntax error: " + e.msg);
+    const std::string where = source + ":" + std::to_string(e.mark.line + 1);
+    throw InputError::At(where, where + ":" + std::to_string(e.mark.column + 1) + ": YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {
-    throw InputError(source + ": YAML error: " + e.msg);
+    throw InputError::At(source, source + ": YAML error: " + e.msg);
   }
   if (docs.empty() || (docs.size() == 1 && docs[0].IsNull()))
-    throw InputError(source + ": empty document (expected a problem description, see docs/problem_format.md)");
-  if (docs.size() > 1) throw InputError(source + ": more than one YAML document (one problem per file)");
+    throw InputError::At(source,
+                         source + ": empty document (expected a problem description, see docs/problem_format.md)");
+  if (docs.size() > 1) throw InputError::At(source, source + ": more than one YAML document (one problem per file)");
   YAML::Node root = docs[0];
   if (!root.IsMap()) Fail(ctx, root, "", "expected a mapping (key: value lines)", internal::Describe(root));
   internal::CheckDuplicateKeys(ctx, root, "");
@@ -459,7 +459,7 @@ Problem LoadFromText(const std::string& text, const std::vector<std::string>& se
 SetOverride ParseSetOverride(const std::string& text) {
   const size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw InputError("--set " + text + ": expected path=value (e.g. design.epsilon=0.5)");
+    throw InputError::At("--set", "--set " + text + ": expected path=value (e.g. design.epsilon=0.5)");
   SetOverride o;
   o.text = text;
   o.path = text.substr(0, eq);
@@ -511,11 +511,7 @@ Problem LoadProblemString(const std::string& text, const std::vector<std::string
 }
 
 Problem LoadProblemFile(const std::string& path, const std::vector<std::string>& sets) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read problem file '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return LoadFromText(text.str(), sets, path);
+  return LoadFromText(io::ReadInputFile(path, "problem file"), sets, path);
 }
 
 }  // namespace concord::problems

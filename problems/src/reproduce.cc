@@ -9,7 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "concord/io/atomic_file.h"
 #include "concord/problems/inspect.h"
+#include "concord/problems/interrupt.h"
 #include "concord/problems/problem_loader.h"
 #include "concord/problems/progress_reporter.h"
 #include "concord/problems/results_writer.h"
@@ -27,6 +29,7 @@ std::string ReproduceResult::Summary() const {
   std::ostringstream s;
   s << "reproduce: " << loaded << "/" << scenarios << " scenarios loaded, " << sections_run << " sections run ("
     << sections_failed << " without a definite answer), " << not_implemented << " not implemented yet";
+  if (interrupted) s << "; interrupted (SIGINT): the scenarios after it did not run";
   return s.str();
 }
 
@@ -141,6 +144,16 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
       continue;
     ++result.scenarios;
     nlohmann::json sj = {{"file", file.filename().string()}};
+    if (InterruptRequested()) {
+      // After a SIGINT: listed, not run; the report is written as far as it got.
+      result.interrupted = true;
+      all_ok = false;
+      sj["status"] = "interrupted";
+      sj["error"] = "not run: interrupted (SIGINT)";
+      scenarios.push_back(sj);
+      overview << "<tr><td>" << HtmlEscape(stem) << "</td><td colspan=\"5\">not run: interrupted</td></tr>\n";
+      continue;
+    }
     Problem problem;
     try {
       problem = LoadProblemFile(file.string(), options.sets);
@@ -316,8 +329,10 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
   }
   overview << "</table>\n";
 
-  result.exit_code = all_ok ? 0 : 1;
+  result.interrupted = result.interrupted || InterruptRequested();
+  result.exit_code = all_ok && !result.interrupted ? 0 : 1;
   result.summary = {{"problems_dir", problems_dir.string()},
+                    {"interrupted", result.interrupted},
                     {"scenarios", scenarios},
                     {"counts",
                      {{"scenarios", result.scenarios},
@@ -325,10 +340,8 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
                       {"sections_run", result.sections_run},
                       {"sections_failed", result.sections_failed},
                       {"not_implemented", result.not_implemented}}}};
-  std::ofstream js(options.out_dir / "summary.json");
-  js << result.summary.dump(2) << "\n";
-  if (!js) throw std::runtime_error("cannot write " + (options.out_dir / "summary.json").string());
-  std::ofstream html(options.out_dir / "index.html");
+  io::WriteFileAtomically(options.out_dir / "summary.json", result.summary.dump(2) + "\n");
+  std::ostringstream html;
   html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Concord reproduce</title>\n"
        << "<style>body{font-family:sans-serif;max-width:1200px;margin:1em auto}table{border-collapse:collapse}"
           "td,th{border:1px solid #ccc;padding:2px 8px;text-align:left;vertical-align:top}"
@@ -337,7 +350,7 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
        << HtmlEscape(problems_dir.string())
        << "</code>. Machine-readable: <a href=\"summary.json\">summary.json</a>.</p>\n"
        << overview.str() << body.str() << "</body></html>\n";
-  if (!html) throw std::runtime_error("cannot write " + (options.out_dir / "index.html").string());
+  io::WriteFileAtomically(options.out_dir / "index.html", html.str());
   return result;
 }
 

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "concord/io/atomic_file.h"
+
 namespace concord::problems {
 
 void TimeSeriesTable::AddRow(std::vector<double> row) {
@@ -122,12 +124,8 @@ void Flatten(const nlohmann::json& obj, const std::string& prefix,
   }
 }
 
-void WriteText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
-  out << text;
-  if (!out) throw std::runtime_error("write failed for '" + path.string() + "'");
-}
+// Complete or absent: a temporary file, then rename (io/atomic_file.h).
+void WriteText(const std::filesystem::path& path, const std::string& text) { io::WriteFileAtomically(path, text); }
 
 }  // namespace
 

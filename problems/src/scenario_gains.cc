@@ -13,7 +13,7 @@ template <class Result>
 const auto& Accepted(const Result& r, const std::string& source, bool from_file) {
   if (r.certified()) return r.gains;
   const std::string what = std::string("gains refused (") + gains::GainsStatusWord(r.status) + "): " + r.message;
-  if (from_file) throw InputError("--gains " + source + ": " + what);
+  if (from_file) throw InputError::At(r.field.empty() ? source : r.field, "--gains " + source + ": " + what);
   throw std::runtime_error("the in-process design's " + what);
 }
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "concord/problems/input_error.h"
+#include "concord/problems/interrupt.h"
 #include "concord/problems/progress_reporter.h"
 #include "concord/problems/scenario_gains.h"
 #include "concord/problems/scenario_registry.h"
@@ -129,14 +130,16 @@ ScenarioOutcome RunScenario(const ScenarioKind& kind, const ScenarioRequest& req
     } else {
       const DesignOutcome d = DesignInProcess(p, progress);
       design_report = d.report;
-      if (d.gains.is_null()) {
-        run.failure = models::RunFailure{models::RunStatus::kNoCertifiedDesign, 0.0, -1,
-                                         "the design found no certified gains; nothing simulated"};
+      if (d.gains.is_null() || InterruptRequested()) {
+        run.failure = d.gains.is_null() ? models::RunFailure{models::RunStatus::kNoCertifiedDesign, 0.0, -1,
+                                                             "the design found no certified gains; nothing simulated"}
+                                        : models::RunFailure{models::RunStatus::kInterrupted, 0.0, -1,
+                                                             "interrupted after the design; nothing simulated"};
         run.wall_time_s = Seconds(t0);
         nlohmann::json& s = out.summary;
         PutHeader(s, p, run, false);
         s["design"] = design_report;
-        out.text = p.name + ": no_certified_design — " + run.failure->reason;
+        out.text = p.name + ": " + models::RunStatusWord(run.failure->status) + " — " + run.failure->reason;
         request.recorder->Finish(s, out.text);
         out.exit_code = 1;
         return out;
@@ -160,6 +163,11 @@ ScenarioOutcome RunScenario(const ScenarioKind& kind, const ScenarioRequest& req
     const long steps = sampled->steps();
     const long every = std::max(1L, steps / 100);
     for (long k = 0; k < steps; ++k) {
+      if (InterruptRequested()) {
+        run.failure = models::RunFailure{models::RunStatus::kInterrupted, static_cast<double>(k) * p.time.step_s, -1,
+                                         "interrupted before the horizon"};
+        break;
+      }
       run.failure = sampled->Step(k);
       if (run.failure) break;
       run.steps_done = k + 1;
@@ -172,6 +180,7 @@ ScenarioOutcome RunScenario(const ScenarioKind& kind, const ScenarioRequest& req
   } else if (ContinuousScenario* continuous = scenario->continuous()) {
     models::ClosedLoopIntegrationOptions o = continuous->IntegrationOptions();
     if (progress != nullptr) o.progress = [progress](double f) { progress->Update(f); };
+    o.stop_requested = InterruptRequested;
     run.integration = models::IntegrateClosedLoop(*continuous, continuous->InitialState(), o);
     continuous->AfterIntegration(run.integration);
     run.completed = run.integration.completed;
@@ -196,6 +205,18 @@ ScenarioOutcome RunScenario(const ScenarioKind& kind, const ScenarioRequest& req
   request.recorder->Finish(s, out.text);
   out.exit_code = Definite(kind, s) ? 0 : 1;
   return out;
+}
+
+void CheckScenarioProblem(const Problem& p) {
+  const ScenarioKind* kind = FindScenario(p.controller_kind);
+  if (kind == nullptr) return;
+  if (kind->check) {
+    kind->check(p);
+  } else if (kind->gains == OfflineGains::kNone && kind->make) {
+    ScenarioInputs inputs;
+    inputs.problem = &p;
+    kind->make()->Configure(inputs);
+  }
 }
 
 const ScenarioKind* FindScenario(const std::string& controller_kind) {

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "concord/io/atomic_file.h"
 #include "concord/problems/results_writer.h"
 
 namespace concord::problems {
@@ -180,10 +181,7 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const PlotOptio
 }
 
 void WriteSvgPlot(const std::string& path, const std::vector<PlotSeries>& series, const PlotOptions& options) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error("cannot write figure '" + path + "'");
-  out << RenderSvgPlot(series, options);
-  if (!out) throw std::runtime_error("write failed for figure '" + path + "'");
+  io::WriteFileAtomically(path, RenderSvgPlot(series, options));
 }
 
 }  // namespace concord::problems

@@ -150,9 +150,8 @@ TEST_P(RiccatiCaseTest, AccurateAsTheBetterReference) {
   if (c.complex) {
     // Three scipy DARE cases are complex: rejected as bad input (exit 2).
     const auto out = RunConcord("riccati '" + DataPath("riccati/" + c.name + ".json") + "' --json");
-    EXPECT_EQ(out.exit_code, 2) << out.err;
+    EXPECT_TRUE(testing::IsBadInputAnswer(out));
     EXPECT_NE(out.err.find("complex matrices are not supported"), std::string::npos) << out.err;
-    EXPECT_TRUE(out.out.empty()) << out.out;
     return;
   }
   const auto refs = LoadReferences();
@@ -335,40 +334,46 @@ TEST(RiccatiCommandLine, SizeFieldsMustAgree) {
   std::ofstream(path) << R"({"kind": "care", "n": 3, "m": 1, "A": [[0, 1], [0, 0]], "B": [[0], [1]],
                             "Q": [[1, 0], [0, 1]], "R": [[1]], "X_ref": "ignored", "notes": "metadata"})";
   const auto out = RunConcord("riccati '" + path + "' --json");
-  EXPECT_EQ(out.exit_code, 2);
+  EXPECT_TRUE(testing::IsBadInputAnswer(out, "n"));
   EXPECT_NE(out.err.find("'n'"), std::string::npos) << out.err;
-  EXPECT_TRUE(out.out.empty());
 
   const std::string path2 = ::testing::TempDir() + "riccati_bad_q.json";
   std::ofstream(path2) << R"({"kind": "care", "A": [[0, 1], [0, 0]], "B": [[0], [1]],
                              "Q": [[1, 0.5], [0, 1]], "R": [[1]]})";
   const auto q = RunConcord("riccati '" + path2 + "'");
-  EXPECT_EQ(q.exit_code, 2);
+  EXPECT_TRUE(testing::IsBadInputAnswer(q, "", /*json=*/false));
   EXPECT_NE(q.err.find("symmetric"), std::string::npos) << q.err;
 }
 
-// Bad input: exit status 2, nothing on stdout, and a message on stderr that
-// names the field and the rule.
+// Bad input: exit status 2, one JSON object naming the field under --json,
+// and a one-line message on stderr that names the field and the rule.
 TEST(RiccatiCommandLine, BadInputNamesFieldAndRule) {
   const std::string base = R"("A": [[0, 1], [0, 0]], "Q": [[1, 0], [0, 1]])";
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {R"({"kind": "care", )" + base + R"(, "B": [[0], [1]], "R": [[-1]]})", "R positive definite"},
-      {R"({"kind": "dare", )" + base + R"(, "B": [[0], [1]], "R": [[-1]]})", "R positive semidefinite"},
-      {R"({"kind": "care", )" + base + R"(, "B": [[0], [1], [2]], "R": [[1]]})", "expects B of size 2×m"},
-      {R"({"kind": "care", )" + base + R"(, "B": [[0], [1]], "R": [[1, 0], [0, 1]]})", "expects R of size 1×1"},
-      {R"({"kind": "care", "A": [[0, 1], [0, 0]], "B": [[0], [1]], "R": [[1]]})", "missing field 'Q'"},
-      {R"({"kind": "lyap", )" + base + R"(, "B": [[0], [1]], "R": [[1]]})", "field 'kind'"},
-      {R"({"kind": "care", )" + base + R"(, "B": [[0], [1]], "R": [[1]], "m": 2})", "'m'"},
-      {R"({"kind": "care", )" + base + R"(, "B": [[0], ["x"]], "R": [[1]]})", "field 'B'"},
+  struct Case {
+    std::string text, expected, field;
+  };
+  const std::vector<Case> cases = {
+      // The solvers' own preconditions name the matrix in the message; the field is the file.
+      {R"({"kind": "care", )" + base + R"(, "B": [[0], [1]], "R": [[-1]]})", "R positive definite", "riccati_bad_0"},
+      {R"({"kind": "dare", )" + base + R"(, "B": [[0], [1]], "R": [[-1]]})", "R positive semidefinite",
+       "riccati_bad_1"},
+      {R"({"kind": "care", )" + base + R"(, "B": [[0], [1], [2]], "R": [[1]]})", "expects B of size n×m = 2×1", "B"},
+      {R"({"kind": "care", )" + base + R"(, "B": [[0], [1]], "R": [[1, 0], [0, 1]]})", "expects R of size m×m = 1×1",
+       "R"},
+      {R"({"kind": "care", "A": [[0, 1], [0, 0]], "B": [[0], [1]], "R": [[1]]})", "missing field 'Q'", "Q"},
+      {R"({"kind": "lyap", )" + base + R"(, "B": [[0], [1]], "R": [[1]]})", "field 'kind'", "kind"},
+      {R"({"kind": "care", )" + base + R"(, "B": [[0], [1]], "R": [[1]], "m": 2})", "'m'", "m"},
+      {R"({"kind": "care", )" + base + R"(, "B": [[0], ["x"]], "R": [[1]]})", "field 'B[1][0]'", "B[1][0]"},
+      // An object that is no complex number is not called one.
+      {R"({"kind": "care", )" + base + R"(, "B": {"rows": 2}, "R": [[1]]})", "expects a non-empty list of rows", "B"},
   };
   int k = 0;
-  for (const auto& [text, expected] : cases) {
+  for (const Case& c : cases) {
     const std::string path = ::testing::TempDir() + "riccati_bad_" + std::to_string(k++) + ".json";
-    std::ofstream(path) << text;
+    std::ofstream(path) << c.text;
     const auto out = RunConcord("riccati '" + path + "' --json");
-    EXPECT_EQ(out.exit_code, 2) << text << "\n" << out.err;
-    EXPECT_NE(out.err.find(expected), std::string::npos) << expected << " not in: " << out.err;
-    EXPECT_TRUE(out.out.empty()) << out.out;
+    EXPECT_TRUE(testing::IsBadInputAnswer(out, c.field)) << c.text;
+    EXPECT_NE(out.err.find(c.expected), std::string::npos) << c.expected << " not in: " << out.err;
   }
 }
 

@@ -57,12 +57,11 @@ TEST(SdpCli, MalformedFilesExitTwoNamingTheLine) {
   for (const Case& c : cases) {
     const std::string path = WriteTemp("concord_sdp_bad" + std::to_string(k++) + ".dat-s", c.text);
     const auto out = testing::RunConcord("sdp --json " + path);
-    EXPECT_EQ(out.exit_code, 2) << c.text;
+    EXPECT_TRUE(testing::IsBadInputAnswer(out, ".dat-s:" + c.line.substr(5))) << c.text;
     EXPECT_NE(out.err.find(c.line), std::string::npos) << out.err;
-    EXPECT_TRUE(out.out.empty()) << out.out;
     std::filesystem::remove(path);
   }
-  EXPECT_EQ(testing::RunConcord("sdp /nonexistent.dat-s").exit_code, 2);
+  EXPECT_TRUE(testing::IsBadInputAnswer(testing::RunConcord("sdp /nonexistent.dat-s --json"), "/nonexistent.dat-s"));
 }
 
 }  // namespace

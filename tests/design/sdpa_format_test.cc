@@ -38,7 +38,8 @@ TEST(SdpaFormat, ReadsCommentsBracesPlusSignsAndDiagonalBlocks) {
       "0 1 1 2 +0.5\n"
       "1 1 2 1 3.0\n"  // lower triangle given: stored as (1, 2)
       "1 2 3 3 -1e-1\n"
-      "2 2 1 1 4\n");
+      "2 2 1 1 4\n"
+      "2 2 2 2 1\n");  // every row of a block has an entry (ParseSdpa)
   ASSERT_EQ(p.num_variables(), 2);
   ASSERT_EQ(p.block_sizes, (std::vector<int>{2, -3}));
   EXPECT_DOUBLE_EQ(p.c(0), 1.5);

@@ -59,7 +59,7 @@ TEST(LqrConsensusDesign, ThesisChapter6) {
   nlohmann::json g;
   in >> g;
   EXPECT_EQ(g.at("schema"), "concord.gains");
-  EXPECT_EQ(g.at("schema_version"), "2.0");
+  EXPECT_EQ(g.at("schema_version"), "3.0");
   EXPECT_EQ(g.at("controller_kind"), "lqr_zbf_qp");
   EXPECT_EQ(g.at("problem").at("num_agents"), 2);
   EXPECT_NEAR(g.at("gains").at("c").get<double>(), 0.5, 1e-12);

@@ -94,27 +94,30 @@ TEST(Chapter6Scenario, ShippedThesisScenario) {
   }
 }
 
+// Refused when the problem is loaded (ScenarioKind::check), so inspect and
+// design refuse it as simulate does.
 TEST(Chapter6Scenario, UnsafeStartIsBadInput) {
   std::string y = ThesisScenario();
   const std::string from = "  - x0: [-0.40, 1.64, 0, 0]";
   y.replace(y.find(from), from.size(), "  - x0: [0.55, 0.95, 0, 0]");
-  const Problem p = LoadProblemString(y);
-  const Simulator* sim = FindSimulator("lqr_zbf_qp");
-  ASSERT_NE(sim, nullptr);
-  SimulateRequest r;
-  r.problem = &p;
-  r.out_dir = std::filesystem::temp_directory_path() / "concord_ch6_test_unsafe";
-  EXPECT_THROW((*sim)(r), InputError);
+  try {
+    LoadProblemString(y);
+    ADD_FAILURE() << "an unsafe start loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "agents[*].x0");
+    EXPECT_NE(std::string(e.what()).find("inside the unsafe set"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(LoadProblemString(y, {"controller.allow_unsafe_start=true"}));
 }
 
 TEST(Chapter6Scenario, ShortSensingRadiusIsBadInputUnlessAllowed) {
-  const Problem p = LoadProblemString(ThesisScenario("  sensing_radius: 1.0\n"));
-  const Simulator* sim = FindSimulator("lqr_zbf_qp");
-  ASSERT_NE(sim, nullptr);
-  SimulateRequest r;
-  r.problem = &p;
-  r.out_dir = std::filesystem::temp_directory_path() / "concord_ch6_test_short";
-  EXPECT_THROW((*sim)(r), InputError);
+  try {
+    LoadProblemString(ThesisScenario("  sensing_radius: 1.0\n"));
+    ADD_FAILURE() << "a short sensing radius loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "controller.sensing_radius") << e.what();
+  }
+  EXPECT_NO_THROW(LoadProblemString(ThesisScenario("  sensing_radius: 1.0\n  allow_short_radius: true\n")));
 }
 
 // The circle swap of 100 robots, problems/data/ch6_swap_n100.yaml

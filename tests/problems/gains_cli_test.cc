@@ -86,18 +86,18 @@ TEST_P(GainsCliRefusal, ExitTwoNamingTheFieldAndNothingSimulated) {
   std::ofstream(file) << text;
   const auto r = concord::testing::RunConcord(
       "simulate " + concord::testing::SourcePath(std::string("problems/data/") + c.problem + ".yaml") + " --gains " +
-      file.string() + " --out " + (dir / "run").string());
-  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+      file.string() + " --out " + (dir / "run").string() + " --json");
+  // One JSON object naming the field (a JSON pointer when the file has one).
+  EXPECT_TRUE(concord::testing::IsBadInputAnswer(r, c.field[0] == '/' ? c.field : "")) << r.out << r.err;
   EXPECT_NE(r.err.find(c.field), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("gains refused"), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
   EXPECT_FALSE(fs::exists(dir / "run" / "summary.json")) << "a refused gains file must not be simulated";
-  EXPECT_EQ(r.out.find("certified"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("\"certified\""), std::string::npos) << r.out;
 }
 
 const Case kCases[] = {
     {"ch2_wrong_schema", "thesis_ch2", "thesis_ch2_gains", [](json& j) { j["schema"] = "gains"; }, nullptr, "/schema"},
-    {"ch2_newer_major", "thesis_ch2", "thesis_ch2_gains", [](json& j) { j["schema_version"] = "3.0"; }, nullptr,
+    {"ch2_newer_major", "thesis_ch2", "thesis_ch2_gains", [](json& j) { j["schema_version"] = "4.0"; }, nullptr,
      "/schema_version"},
     {"ch2_wrong_kind", "thesis_ch2", "thesis_ch2_gains", [](json& j) { j["controller_kind"] = "lqr_zbf_qp"; }, nullptr,
      "/controller_kind"},
@@ -115,7 +115,7 @@ const Case kCases[] = {
     {"ch2_other_plant", "thesis_ch2", "thesis_ch2_gains", [](json& j) { j["certificate"]["plant"]["B"][1][0] = 0.2; },
      nullptr, "/certificate/plant/B"},
     {"ch6_wrong_schema", "thesis_ch6", "thesis_ch6_gains", [](json& j) { j["schema"] = 2; }, nullptr, "/schema"},
-    {"ch6_newer_major", "thesis_ch6", "thesis_ch6_gains", [](json& j) { j["schema_version"] = "3.1"; }, nullptr,
+    {"ch6_newer_major", "thesis_ch6", "thesis_ch6_gains", [](json& j) { j["schema_version"] = "4.1"; }, nullptr,
      "/schema_version"},
     {"ch6_wrong_kind", "thesis_ch6", "thesis_ch6_gains", [](json& j) { j["controller_kind"] = "ismc_event_triggered"; },
      nullptr, "/controller_kind"},
@@ -130,6 +130,12 @@ const Case kCases[] = {
      "/gains/K"},
     {"ch6_K_sign_flipped", "thesis_ch6", "thesis_ch6_gains", [](json& j) { Scale(j["gains"]["K"], -1.0); }, nullptr,
      "/gains/K"},
+    {"ch6_string_in_K", "thesis_ch6", "thesis_ch6_gains", [](json& j) { j["gains"]["K"][0][1] = "0.0"; }, nullptr,
+     "/gains/K/0/1"},
+    {"ch2_provenance_edited", "thesis_ch2", "thesis_ch2_gains",
+     [](json& j) { j["provenance"]["problem_source"] = "elsewhere.yaml"; }, nullptr, "/digest"},
+    {"ch6_margins_edited", "thesis_ch6", "thesis_ch6_gains",
+     [](json& j) { j["certificate"]["margins"]["worst"] = 0.5; }, nullptr, "/certificate/margins/worst"},
     {"ch6_other_graph", "thesis_ch6", "thesis_ch6_gains",
      [](json& j) { j["certificate"]["eigenvalues_L_plus_B"][1]["re"] = 2.0; }, nullptr,
      "/certificate/eigenvalues_L_plus_B"},

@@ -153,7 +153,7 @@ const Malformed kMalformed[] = {
     {"inf", "phi: 1.0 ", "phi: .inf ", "controller.phi: must be a finite number"},
     {"negative_step", "step_s: 0.1", "step_s: -0.1", "time.step_s: must be > 0, got -0.1"},
     {"negative_horizon", "steps: 100", "horizon_s: -5", "time.horizon_s: must be > 0"},
-    {"zero_steps", "steps: 100", "steps: 0", "time.steps: must be ≥ 1"},
+    {"zero_steps", "steps: 100", "steps: 0", "time.steps: must be in [1, 1e+08], got 0"},
     {"both_steps_and_horizon", "steps: 100", "steps: 100\n  horizon_s: 10", "time: give exactly one of steps"},
     {"disconnected_graph", "[3, 4], [4, 5], [5, 0]]", "[3, 4]]", "needs an undirected connected graph"},
     {"directed_for_ch2", "directed: false", "directed: true", "graph.directed: controller kind"},

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 namespace concord::testing {
@@ -79,6 +80,53 @@ CommandOutput RunCommand(const std::string& command_line) {
 
 CommandOutput RunConcord(const std::string& arguments) {
   return RunCommand(std::string("'") + CONCORD_TOOL + "' " + arguments);
+}
+
+namespace {
+
+// stderr is one line; stdout is one JSON object (and a newline), parsed into *j.
+::testing::AssertionResult OneLineAndOneObject(const CommandOutput& r, nlohmann::json* j) {
+  if (r.err.empty() || r.err.find('\n') != r.err.size() - 1)
+    return ::testing::AssertionFailure() << "stderr is not one line: [" << r.err << "]";
+  try {
+    *j = nlohmann::json::parse(r.out);
+  } catch (const std::exception& e) {
+    return ::testing::AssertionFailure() << "stdout is not one JSON object (" << e.what() << "): [" << r.out << "]";
+  }
+  if (!j->is_object() || r.out.find('\n') != r.out.size() - 1)
+    return ::testing::AssertionFailure() << "stdout is not one JSON object on one line: [" << r.out << "]";
+  if (!j->contains("message") || !(*j)["message"].is_string())
+    return ::testing::AssertionFailure() << "no message: " << r.out;
+  return ::testing::AssertionSuccess();
+}
+
+}  // namespace
+
+::testing::AssertionResult IsBadInputAnswer(const CommandOutput& r, const std::string& field, bool json) {
+  if (r.exit_code != 2) return ::testing::AssertionFailure() << "exit " << r.exit_code << ", not 2: " << r.err << r.out;
+  if (!json) {
+    if (!r.out.empty()) return ::testing::AssertionFailure() << "stdout without --json: " << r.out;
+    if (r.err.empty() || r.err.find('\n') != r.err.size() - 1)
+      return ::testing::AssertionFailure() << "stderr is not one line: [" << r.err << "]";
+    return ::testing::AssertionSuccess();
+  }
+  nlohmann::json j;
+  if (auto ok = OneLineAndOneObject(r, &j); !ok) return ok;
+  if (j.value("status", "") != "invalid_input") return ::testing::AssertionFailure() << "status: " << r.out;
+  if (!j.contains("field") || !j["field"].is_string()) return ::testing::AssertionFailure() << "no field: " << r.out;
+  if (!field.empty() && j["field"].get<std::string>().find(field) == std::string::npos)
+    return ::testing::AssertionFailure() << "field " << j["field"] << " does not name " << field << ": " << r.out;
+  return ::testing::AssertionSuccess();
+}
+
+::testing::AssertionResult IsRunTimeFaultAnswer(const CommandOutput& r, const std::string& message) {
+  if (r.exit_code != 1) return ::testing::AssertionFailure() << "exit " << r.exit_code << ", not 1: " << r.err << r.out;
+  nlohmann::json j;
+  if (auto ok = OneLineAndOneObject(r, &j); !ok) return ok;
+  if (j.value("status", "") != "error") return ::testing::AssertionFailure() << "status: " << r.out;
+  if (!message.empty() && j["message"].get<std::string>().find(message) == std::string::npos)
+    return ::testing::AssertionFailure() << "message does not say " << message << ": " << r.out;
+  return ::testing::AssertionSuccess();
 }
 
 }  // namespace concord::testing

@@ -33,4 +33,13 @@ CommandOutput RunCommand(const std::string& command_line);
 // Runs the built `concord` tool with the given arguments.
 CommandOutput RunConcord(const std::string& arguments);
 
+// The command line's answer to bad input (docs/architecture.md): exit status
+// 2, one line on stderr and, under --json (`json`), exactly one JSON object on
+// stdout with "status": "invalid_input", a "message", and a "field" that
+// contains `field` (when not empty); without --json, nothing on stdout.
+::testing::AssertionResult IsBadInputAnswer(const CommandOutput& r, const std::string& field = "", bool json = true);
+// A run-time fault (exit status 1) under --json: one line on stderr and one
+// JSON object with "status": "error" and a "message" containing `message`.
+::testing::AssertionResult IsRunTimeFaultAnswer(const CommandOutput& r, const std::string& message = "");
+
 }  // namespace concord::testing

@@ -106,9 +106,8 @@ TEST(IdentifyHysteresisCli, TextOutputAndBadInput) {
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("c > H (assumed after (3.2)): yes"), std::string::npos) << text.out;
 
-  const auto missing = RunConcord("identify hysteresis /nonexistent/record.csv");
-  EXPECT_EQ(missing.exit_code, 1) << missing.err;
-  EXPECT_FALSE(missing.err.empty());
+  const auto missing = RunConcord("identify hysteresis /nonexistent/record.csv --json");
+  EXPECT_TRUE(concord::testing::IsBadInputAnswer(missing, "/nonexistent/record.csv"));  // a missing input is bad input
 
   const std::string bad = TempFile("bad_record.csv");
   {

@@ -58,8 +58,8 @@ TEST(Inspect, TextOutputAndSetAndErrors) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("eig(L)     0, 6, 6, 6, 6, 6"), std::string::npos) << r.out;  // K6: 0 and N (×5)
   const auto missing = RunConcord("inspect /nonexistent/problem.yaml");
-  EXPECT_EQ(missing.exit_code, 1);  // I/O: a run-time error
-  EXPECT_NE(missing.err.find("cannot read problem file"), std::string::npos);
+  EXPECT_TRUE(concord::testing::IsBadInputAnswer(missing, "", /*json=*/false));  // a missing input is bad input
+  EXPECT_NE(missing.err.find("cannot read the problem file"), std::string::npos) << missing.err;
 }
 
 TEST(Design, DispatchByKindOrNotImplemented) {
@@ -78,11 +78,10 @@ TEST(Design, DispatchByKindOrNotImplemented) {
 TEST(Simulate, BadInputBeforeDispatch) {
   const auto r = RunConcord("simulate " + SourcePath("problems/data/thesis_ch2.yaml") +
                             " --out /tmp/concord_unused --set time.step_s=-1 --json");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(r.out.empty());
+  EXPECT_TRUE(concord::testing::IsBadInputAnswer(r, "time.step_s"));
   EXPECT_NE(r.err.find("time.step_s: must be > 0, got -1"), std::string::npos) << r.err;
-  const auto noout = RunConcord("simulate " + SourcePath("problems/data/thesis_ch2.yaml"));
-  EXPECT_EQ(noout.exit_code, 2);  // --out is required
+  const auto noout = RunConcord("simulate " + SourcePath("problems/data/thesis_ch2.yaml") + " --json");
+  EXPECT_TRUE(concord::testing::IsBadInputAnswer(noout, "command line"));  // --out is required
 }
 
 TEST(Reproduce, WritesIndexAndSummaryForEveryScenario) {

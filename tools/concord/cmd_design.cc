@@ -28,6 +28,7 @@ const bool kRegistered = RegisterCommand(
        sub->add_option("--export-sdpa", args->export_sdpa,
                        "write the SDP the design solved in SDPA sparse format (designers without an SDP refuse it)");
        return std::function<int()>([args, &common]() -> int {
+         common.input = args->file;
          const problems::Problem problem = problems::LoadProblemFile(args->file, common.sets);
          const problems::Designer* designer = problems::FindDesigner(problem.controller_kind);
          if (designer == nullptr) {

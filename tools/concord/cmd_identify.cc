@@ -19,12 +19,16 @@ struct IdentifyArgs {
   std::vector<double> initial;  // a, c, H (optional)
 };
 
-int RunIdentifyHysteresis(const IdentifyArgs& args, const CommonOptions& common) {
-  if (!common.sets.empty()) throw problems::InputError("--set does not apply to identify hysteresis (no problem file)");
+int RunIdentifyHysteresis(const IdentifyArgs& args, CommonOptions& common) {
+  common.input = args.file;
+  if (!common.sets.empty())
+    throw problems::InputError::At("--set",
+                                   "--set does not apply to identify hysteresis (a CSV record has no "
+                                   "settable fields)");
   const design::HysteresisRecord rec = design::ReadHysteresisRecordCsv(args.file);
   design::HysteresisIdentificationOptions o;
   if (!args.initial.empty()) {
-    if (args.initial.size() != 3) throw problems::InputError("--initial expects three numbers a,c,H");
+    if (args.initial.size() != 3) throw problems::InputError::At("--initial", "--initial expects three numbers a,c,H");
     o.initial.a = args.initial[0];
     o.initial.c = args.initial[1];
     o.initial.H = args.initial[2];

@@ -27,6 +27,7 @@ const bool kRegistered = RegisterCommand(
        sub->add_flag("--format-reference", args->schema_markdown,
                      "Print the problem-file field reference (the generated part of docs/problem_format.md)");
        return std::function<int()>([args, &common]() -> int {
+         common.input = args->file;
          if (args->schema_markdown) {
            std::cout << problems::ProblemFormatReference();
            return 0;

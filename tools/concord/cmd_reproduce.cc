@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "command.h"
+#include "concord/problems/interrupt.h"
 #include "concord/problems/progress_reporter.h"
 #include "concord/problems/reproduce.h"
 
@@ -31,6 +32,7 @@ const bool kRegistered = RegisterCommand(
            "scenario folder (default: installed share/concord/problems, else the source tree's problems/data)");
        sub->add_option("--only", args->only, "run only the scenario with this file stem (repeatable)");
        return std::function<int()>([args, &common]() -> int {
+         problems::InstallInterruptHandler();  // SIGINT: the report as far as it got, marked interrupted
          problems::ProgressReporter progress = problems::ProgressReporter::Automatic(common.json);
          problems::ReproduceOptions options;
          options.out_dir = args->out;

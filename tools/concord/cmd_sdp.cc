@@ -8,6 +8,7 @@
 #include "command.h"
 #include "concord/design/sdp_solver.h"
 #include "concord/design/sdpa_format.h"
+#include "concord/io/input_error.h"
 #include "concord/models/status.h"
 #include "concord/problems/command_line_contract.h"
 #include "concord/problems/problem.h"
@@ -27,8 +28,10 @@ const bool kRegistered = RegisterCommand(
        auto args = std::make_shared<SdpArgs>();
        sub->add_option("FILE", args->file, "SDPA sparse file (.dat-s)")->required();
        return std::function<int()>([args, &common]() -> int {
+         common.input = args->file;
          if (!common.sets.empty())
-           throw std::invalid_argument("--set is not supported by `concord sdp` (no problem file)");
+           throw io::InputError::At("--set",
+                                    "--set does not apply to `concord sdp` (an SDPA file has no settable fields)");
          const design::SdpProblem problem = design::ReadSdpaFile(args->file);  // std::invalid_argument → exit 2
          const design::SdpResult r = design::SolveSdp(problem);
          const int code = problems::ExitCodeFor(r.status);

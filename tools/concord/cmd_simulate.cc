@@ -9,6 +9,8 @@
 #include <memory>
 
 #include "command.h"
+#include "concord/io/input_error.h"
+#include "concord/problems/interrupt.h"
 #include "concord/problems/problem_loader.h"
 #include "concord/problems/progress_reporter.h"
 #include "concord/problems/scenario_registry.h"
@@ -31,6 +33,7 @@ const bool kRegistered = RegisterCommand(
        sub->add_option("--gains", args->gains, "gains file from `concord design -o` (default: design in process)");
        sub->add_option("--out", args->out, "results folder (CSV, summary.json, SVG figures, index.html)")->required();
        return std::function<int()>([args, &common]() -> int {
+         common.input = args->file;
          const problems::Problem problem = problems::LoadProblemFile(args->file, common.sets);
          const problems::Simulator* simulator = problems::FindSimulator(problem.controller_kind);
          if (simulator == nullptr) {
@@ -47,12 +50,13 @@ const bool kRegistered = RegisterCommand(
                        << '\n';
            return 1;
          }
-         if (!args->gains.empty() && !std::ifstream(args->gains))
-           throw std::runtime_error("cannot read the gains file '" + args->gains + "'");
+         if (!args->gains.empty() && !std::ifstream(args->gains))  // before the results folder is made
+           throw io::InputError::At(args->gains, "cannot read the gains file '" + args->gains + "'");
          std::error_code ec;
          std::filesystem::create_directories(args->out, ec);
          if (ec || !std::filesystem::is_directory(args->out))
            throw std::runtime_error("cannot create the results folder '" + args->out + "'");
+         problems::InstallInterruptHandler();  // SIGINT: a consistent folder whose summary says interrupted
          problems::ProgressReporter progress = problems::ProgressReporter::Automatic(common.json);
          problems::SimulateRequest request;
          request.problem = &problem;

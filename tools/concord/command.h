@@ -12,8 +12,10 @@ namespace concord::tool {
 
 // Options every sub-command takes (docs/architecture.md, command-line contract).
 struct CommonOptions {
-  bool json = false;                 // one JSON object on stdout, nothing else
-  std::vector<std::string> sets;     // --set path=value overrides of the problem file
+  bool json = false;              // one JSON object on stdout, nothing else
+  std::vector<std::string> sets;  // --set path=value overrides of the problem file
+  std::string input;              // the command's input file, set when it runs: the `field` of bad input
+                                  // whose message names no field of its own
 };
 
 // A sub-command: `add` creates it on the app and returns a function that

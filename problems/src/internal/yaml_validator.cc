@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -26,6 +28,18 @@ std::string Render(const YAML::Node& node) {
     if (c == '\n') c = ' ';
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
+}
+
+std::string NumberText(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string TagText(const YAML::Node& node) {
+  const std::string& tag = node.Tag();
+  const std::string core = "tag:yaml.org,2002:";
+  return tag.rfind(core, 0) == 0 ? "!!" + tag.substr(core.size()) : tag;
 }
 
 std::string Describe(const YAML::Node& node) {
@@ -63,7 +77,7 @@ void Fail(const ValidationContext& ctx, const YAML::Node& node, const std::strin
   }
   std::string message = where + ": " + (path.empty() ? std::string("top level") : path) + ": " + rule;
   if (!got.empty()) message += ", got " + got;
-  throw InputError(message);
+  throw InputError::At(path.empty() ? where : path, message);
 }
 
 YAML::Node Child(const YAML::Node& map, const std::string& key) {
@@ -74,7 +88,18 @@ YAML::Node Child(const YAML::Node& map, const std::string& key) {
   return YAML::Node(YAML::NodeType::Undefined);
 }
 
+bool PlainOrStandardTag(const YAML::Node& node) {
+  const std::string& tag = node.Tag();
+  if (tag.empty() || tag == "?" || tag == "!") return true;
+  if (node.IsMap()) return tag == "tag:yaml.org,2002:map";
+  if (node.IsSequence()) return tag == "tag:yaml.org,2002:seq";
+  return tag == "tag:yaml.org,2002:str";  // a scalar: numbers and bools take no tag (ParseNumber)
+}
+
 void CheckDuplicateKeys(const ValidationContext& ctx, const YAML::Node& node, const std::string& path) {
+  if (!PlainOrStandardTag(node))
+    Fail(ctx, node, path, "YAML tags are not part of the problem format (write the value plainly)",
+         "the tag " + TagText(node));
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (auto it = node.begin(); it != node.end(); ++it) {
@@ -120,19 +145,27 @@ bool IsSpecialFloat(const std::string& s) {
   return t == ".inf" || t == ".nan" || t == "inf" || t == "nan" || t == "infinity";
 }
 
+// A plain scalar: no quotes, no tag (`!!str 1.0` is a string, `!!null 1` a null).
+void ExpectPlainScalar(ValidationContext& ctx, const YAML::Node& node, const std::string& path, const char* what) {
+  if (node.Tag() == "!")
+    Fail(ctx, node, path, std::string("expected ") + what + " (not a quoted string)", Describe(node));
+  if (node.Tag() != "?")
+    Fail(ctx, node, path, std::string("expected ") + what + " written plainly (no YAML tag)",
+         "the tag " + TagText(node));
+}
+
 double ParseNumber(ValidationContext& ctx, const YAML::Node& node, const Field& field, const std::string& path) {
   if (!node.IsDefined() || node.IsNull()) Fail(ctx, node, path, "expected a number", "null");
   if (!node.IsScalar()) Fail(ctx, node, path, "expected a number", Describe(node));
   const std::string& s = node.Scalar();
-  if (node.Tag() == "!") Fail(ctx, node, path, "expected a number (not a quoted string)", Describe(node));
+  ExpectPlainScalar(ctx, node, path, "a number");
   if (IsSpecialFloat(s)) Fail(ctx, node, path, "must be a finite number (NaN and Inf are not allowed)", s);
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
   if (s.empty() || end != s.c_str() + s.size()) Fail(ctx, node, path, "expected a number", Describe(node));
-  if (!std::isfinite(v) || errno == ERANGE) {
-    Fail(ctx, node, path, "must be a finite number (NaN and Inf are not allowed)", s);
-  }
+  // ERANGE with a finite value is an underflow: a subnormal number (or 0), which is the number written.
+  if (!std::isfinite(v)) Fail(ctx, node, path, "must be a finite number (too large for a double)", s);
   const bool below = field.minimum_exclusive ? !(v > field.minimum) : !(v >= field.minimum);
   const bool above = field.maximum_exclusive ? !(v < field.maximum) : !(v <= field.maximum);
   if (below || above) {
@@ -146,13 +179,16 @@ double ParseNumber(ValidationContext& ctx, const YAML::Node& node, const Field& 
 }
 
 long long ParseInt(ValidationContext& ctx, const YAML::Node& node, const Field& field, const std::string& path) {
-  if (!node.IsScalar() || node.Tag() == "!") Fail(ctx, node, path, "expected an integer", Describe(node));
+  if (!node.IsScalar()) Fail(ctx, node, path, "expected an integer", Describe(node));
+  ExpectPlainScalar(ctx, node, path, "an integer");
   const std::string& s = node.Scalar();
   errno = 0;
   char* end = nullptr;
   const long long v = std::strtoll(s.c_str(), &end, 10);
-  if (s.empty() || end != s.c_str() + s.size() || errno == ERANGE)
-    Fail(ctx, node, path, "expected an integer", Describe(node));
+  if (s.empty() || end != s.c_str() + s.size()) Fail(ctx, node, path, "expected an integer", Describe(node));
+  // Every integer field is read as an int.
+  if (errno == ERANGE || v > std::numeric_limits<int>::max() || v < std::numeric_limits<int>::min())
+    Fail(ctx, node, path, "must be an integer in [-2147483648, 2147483647]", s);
   const double d = static_cast<double>(v);
   const bool below = field.minimum_exclusive ? !(d > field.minimum) : !(d >= field.minimum);
   const bool above = field.maximum_exclusive ? !(d < field.maximum) : !(d <= field.maximum);
@@ -172,7 +208,7 @@ nlohmann::json ValidateField(ValidationContext& ctx, const YAML::Node& node, con
     case FieldType::kInt:
       return ParseInt(ctx, node, field, path);
     case FieldType::kBool: {
-      if (node.IsScalar() && node.Tag() != "!") {
+      if (node.IsScalar() && node.Tag() == "?") {
         const std::string& s = node.Scalar();
         if (s == "true" || s == "True" || s == "TRUE") return true;
         if (s == "false" || s == "False" || s == "FALSE") return false;

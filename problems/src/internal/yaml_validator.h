@@ -33,6 +33,10 @@ struct ValidationContext {
                        const std::string& rule, const std::string& got = "");
 // A short flow rendering of a node for messages (≤ 60 characters).
 std::string Render(const YAML::Node& node);
+// A number for messages (%.6g).
+std::string NumberText(double v);
+// A node's tag as written: "!!str" for tag:yaml.org,2002:str.
+std::string TagText(const YAML::Node& node);
 // "sequence", "map", "number 1.5", "string \"x\"", "null".
 std::string Describe(const YAML::Node& node);
 

@@ -92,10 +92,13 @@ HysteresisIdentificationResult IdentifyBacklashHysteresis(const Eigen::Ref<const
                                                           const Eigen::Ref<const Eigen::VectorXd>& u,
                                                           const HysteresisIdentificationOptions& options = {});
 
-// A logged record read from CSV: three numeric columns t, ω, u per line; an
-// optional first line of column names; blank lines and lines starting with
-// '#' skipped. Throws std::invalid_argument naming the line on bad content,
-// std::runtime_error when the file cannot be read.
+// A logged record read from CSV: three numeric columns per line, t, ω, u in
+// that order unless an optional first line names them (`t`, `omega`, `u`, in
+// any order: the columns are then mapped by name; another name is refused);
+// blank lines and lines starting with '#' skipped. Subnormal numbers are read
+// as the numbers they are. Throws io::InputError (a std::invalid_argument)
+// naming the file and line: a file that cannot be read, control bytes, a
+// wrong column count, a cell that is not a number, a non-finite number.
 struct HysteresisRecord {
   Eigen::VectorXd t, omega, u;
 };

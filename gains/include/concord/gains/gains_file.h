@@ -17,6 +17,11 @@
 //   * gains for another system than the caller's (plant, graph);
 //   * a certificate that does not certify the stored gains, re-checked here
 //     without a solver (gains.h: CheckCertificate).
+//   * margins stated in the file that are not the ones the re-check computes
+//     (a file that contradicts itself);
+//   * content that is not what was written: "digest" is a hash of the rest
+//     (ContentDigest), so an edit anywhere, provenance included, is refused
+//     unless the digest is computed again — and then the re-check stands.
 // So `certified()` is true only when every check passed. Nothing here
 // throws; nothing here runs inside a control step.
 
@@ -28,7 +33,7 @@
 namespace concord::gains {
 
 inline constexpr const char* kSchemaName = "concord.gains";
-inline constexpr int kSchemaMajor = 2;
+inline constexpr int kSchemaMajor = 3;
 inline constexpr int kSchemaMinor = 0;
 inline constexpr const char* kIsmcKind = "ismc_event_triggered";  // Chapter 2
 inline constexpr const char* kLqrConsensusKind = "lqr_zbf_qp";    // Chapter 6
@@ -46,7 +51,8 @@ enum class GainsStatus {
   kWrongSize,
   kNonFinite,
   kMismatch,           // the gains are for another system than the caller's
-  kCertificateFailed,  // the stored certificate does not certify the stored gains
+  kCertificateFailed,  // the stored certificate does not certify the stored gains, or contradicts them
+  kDigestMismatch,     // the content is not what was written (the digest differs)
 };
 const char* GainsStatusWord(GainsStatus s);  // "ok", "unreadable", "not_json", …
 
@@ -66,6 +72,11 @@ GainsReadResult<LqrConsensusGains> ReadLqrConsensusGainsFile(const std::string& 
                                                              const LqrConsensusExpectation& expect = {});
 GainsReadResult<LqrConsensusGains> ParseLqrConsensusGains(std::string_view text,
                                                           const LqrConsensusExpectation& expect = {});
+
+// The digest a file with this text must carry ("fnv1a64:…" of the canonical
+// JSON of everything but "digest"; docs/gains_format.md); "" when the text is
+// not JSON.
+std::string ContentDigest(std::string_view text);
 
 // The file's text (JSON, 2-space indent, numbers to full precision, so that
 // reading it back gives the same doubles).

@@ -80,6 +80,9 @@ struct ClosedLoopIntegrationOptions {
   long max_events = 2'000'000;  // kIterationLimit beyond this many events in total
   // Progress: the fraction of sample intervals done, every 100 samples.
   std::function<void(double fraction)> progress;
+  // Asked before every step: true stops the run there with kInterrupted at
+  // the last sample taken (e.g. after SIGINT; may be empty).
+  std::function<bool()> stop_requested;
 
   [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };

@@ -15,10 +15,11 @@ enum class RunStatus {
   kControllerFailed,    // a controller or plant step reported a failure
   kIterationLimit,      // a step or event budget ran out (e.g. Zeno-like event bursts)
   kNoCertifiedDesign,   // the method needs certified offline gains and the design found none
+  kInterrupted,         // stopped on request (SIGINT) before the horizon; what ran is recorded
 };
 
 // "completed", "constraint_violated", "non_finite", "integration_failed",
-// "controller_failed", "iteration_limit", "no_certified_design".
+// "controller_failed", "iteration_limit", "no_certified_design", "interrupted".
 const char* RunStatusWord(RunStatus s);
 
 // Where and why a run stopped before its horizon.

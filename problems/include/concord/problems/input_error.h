@@ -1,19 +1,14 @@
 #pragma once
 // Bad input from a file or the command line: the message names the field
 // path (e.g. `agents[2].x0`), the value and the rule it breaks. The command
-// line turns it into exit status 2.
+// line turns it into exit status 2. It is io::InputError, the one input
+// error every reader throws (concord/io/input_error.h), under the name the
+// problems module has always used.
 
-#include <stdexcept>
-#include <string>
+#include "concord/io/input_error.h"
 
 namespace concord::problems {
 
-class InputError : public std::invalid_argument {
- public:
-  explicit InputError(const std::string& message) : std::invalid_argument(message) {}
-  // "<path>: <rule>, got <value>" — the form every validator uses.
-  InputError(const std::string& path, const std::string& rule, const std::string& value)
-      : std::invalid_argument(path + ": " + rule + (value.empty() ? std::string() : ", got " + value)) {}
-};
+using InputError = io::InputError;
 
 }  // namespace concord::problems

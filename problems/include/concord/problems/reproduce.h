@@ -31,6 +31,7 @@ struct ReproduceResult {
   int sections_run = 0;         // design / simulation / report sections that ran
   int sections_failed = 0;      // of those, exit code ≠ 0
   int not_implemented = 0;      // sections listed as not implemented yet
+  bool interrupted = false;     // a SIGINT stopped it (interrupt.h): the scenarios after it did not run
   std::string Summary() const;  // one line
 };
 

@@ -108,6 +108,11 @@ struct ScenarioKind {
   // Whether this problem runs with the offline gains (default: gains ≠ kNone).
   std::function<bool(const Problem&)> uses_gains;
   std::function<std::unique_ptr<Scenario>()> make;
+  // The checks of Configure that need the problem alone (not the gains), run
+  // when a problem is loaded, so that inspect and design refuse what simulate
+  // would (CheckScenarioProblem). Default: Configure itself, for a kind that
+  // uses no offline gains; nothing for one that does.
+  std::function<void(const Problem&)> check;
   // One line from the summary (printed by `concord simulate`, shown in the report).
   std::function<std::string(const nlohmann::json& summary)> text;
   // Exit status 0 of `concord simulate` (default: the horizon was reached

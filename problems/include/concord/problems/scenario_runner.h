@@ -8,7 +8,9 @@
 //     no certified gains ends the run with status `no_certified_design`).
 //  2. A fresh Scenario from the kind, configured from the problem and gains.
 //  3. The loop: sampled steps, or the closed-loop integrator
-//     (models/closed_loop_integration.h), with progress on the reporter.
+//     (models/closed_loop_integration.h), with progress on the reporter;
+//     a SIGINT (interrupt.h) stops it at the next step with status
+//     `interrupted`, and steps 4 and 5 record what ran.
 //  4. The summary: the chapter's metrics under the shared header
 //     (docs/results_format.md) —
 //       scenario, chapter, controller_kind, status, completed, finite,
@@ -46,6 +48,11 @@ struct ScenarioOutcome {
 // Throws InputError for bad input (problem, gains file); run-time failures
 // of the closed loop are in the summary, never exceptions.
 ScenarioOutcome RunScenario(const ScenarioKind& kind, const ScenarioRequest& request);
+
+// The problem-only checks of the problem's scenario kind (ScenarioKind::check),
+// if one is registered; throws InputError as Configure would. The loader runs
+// it on every problem it loads.
+void CheckScenarioProblem(const Problem& p);
 
 // A run's failure as the header writes it: null, or {status, time_s, agent
 // (1-based, or null), reason}.
