@@ -214,6 +214,12 @@ Problem Build(const YAML::Node& root, ValidationContext& ctx, const std::string&
   const std::string model_kind = KindOf(root, "model");
   const std::string controller_kind = KindOf(root, "controller");
   const Schema schema = ProblemSchema(model_kind, controller_kind);
+  // Before anything is built for them (the graph is dense, N×N).
+  if (const YAML::Node agents = Child(root, "agents");
+      agents.IsSequence() && agents.size() > static_cast<size_t>(io::kMaxAgents))
+    Fail(ctx, agents, "agents",
+         "at most " + std::to_string(io::kMaxAgents) + " agents (the limit io::kMaxAgents: the graph is stored dense)",
+         std::to_string(agents.size()));
   nlohmann::json tree = internal::ValidateMap(ctx, root, schema, "");
   // An absent design section is an empty one, so its required fields are missing.
   if (!tree.contains("design"))
@@ -258,10 +264,6 @@ Problem Build(const YAML::Node& root, ValidationContext& ctx, const std::string&
   p.model = tree["model"];
   const YAML::Node agents_node = Child(root, "agents");
   if (tree["agents"].empty()) Fail(ctx, agents_node, "agents", "needs at least one agent", "an empty list");
-  if (tree["agents"].size() > static_cast<size_t>(io::kMaxAgents))
-    Fail(ctx, agents_node, "agents",
-         "at most " + std::to_string(io::kMaxAgents) + " agents (the limit io::kMaxAgents: the graph is stored dense)",
-         std::to_string(tree["agents"].size()));
   for (size_t i = 0; i < tree["agents"].size(); ++i) {
     const nlohmann::json& a = tree["agents"][i];
     AgentSpec agent;

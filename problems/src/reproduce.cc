@@ -51,7 +51,8 @@ fs::path DefaultProblemsDir() {
 std::vector<fs::path> ScenarioFiles(const fs::path& dir) {
   std::vector<fs::path> out;
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw std::runtime_error("not a folder: " + dir.string());
+  if (!fs::is_directory(dir, ec))  // a missing input is bad input
+    throw InputError::At(dir.string(), "cannot read the problems folder '" + dir.string() + "': not a folder");
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string ext = e.path().extension().string();
     if (e.is_regular_file() && (ext == ".yaml" || ext == ".yml" || ext == ".json")) out.push_back(e.path());

@@ -122,5 +122,46 @@ TEST(IdentifyHysteresisCli, TextOutputAndBadInput) {
   EXPECT_EQ(initial.exit_code, 2) << initial.err;
 }
 
+// A header names the columns; in another order they are mapped by name (the
+// same fit as the record in order), an unknown name is refused, and a
+// non-finite value is named with its line.
+TEST(IdentifyHysteresisCli, HeaderColumnsAreMappedByName) {
+  const std::string csv = TempFile("fig3_1_in_order.csv");
+  WriteRecord(csv, 0.0, 2 * M_PI / kFrequency);
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);  // t,omega,u
+  std::ofstream permuted(TempFile("fig3_1_permuted.csv")), unknown(TempFile("fig3_1_unknown.csv"));
+  permuted << "u, t ,omega\n";
+  unknown << "t,omega,x\n";
+  int k = 0;
+  while (std::getline(in, line)) {
+    const size_t a = line.find(','), b = line.find(',', a + 1);
+    permuted << line.substr(b + 1) << ',' << line.substr(0, a) << ',' << line.substr(a + 1, b - a - 1) << '\n';
+    unknown << line << '\n';
+    ++k;
+  }
+  permuted.close();
+  unknown.close();
+  ASSERT_GT(k, 100);
+  const auto a = RunConcord("identify hysteresis " + csv + " --json");
+  const auto b = RunConcord("identify hysteresis " + TempFile("fig3_1_permuted.csv") + " --json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const nlohmann::json ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  for (const char* key : {"a", "c", "H", "u0"}) EXPECT_EQ(ja[key].get<double>(), jb[key].get<double>()) << key;
+  EXPECT_NEAR(jb["c"].get<double>(), kC, 1e-3);
+
+  const auto u = RunConcord("identify hysteresis " + TempFile("fig3_1_unknown.csv") + " --json");
+  EXPECT_TRUE(testing::IsBadInputAnswer(u, "fig3_1_unknown.csv:1"));
+  EXPECT_NE(u.err.find("unknown column 'x'"), std::string::npos) << u.err;
+
+  const std::string nan = TempFile("record_nan.csv");
+  std::ofstream(nan) << "t,omega,u\n0,0,0\n0.1,1e-320,0.2\n0.2,0.3,inf\n";
+  const auto n = RunConcord("identify hysteresis " + nan + " --json");
+  EXPECT_TRUE(testing::IsBadInputAnswer(n, "record_nan.csv:4"));  // the subnormal on line 3 is a number
+  EXPECT_NE(n.err.find("column u: must be finite"), std::string::npos) << n.err;
+}
+
 }  // namespace
 }  // namespace concord
