@@ -34,6 +34,7 @@ const bool kRegistered = RegisterCommand(
        sub->add_option("--out", args->out, "results folder (CSV, summary.json, SVG figures, index.html)")->required();
        return std::function<int()>([args, &common]() -> int {
          common.input = args->file;
+         problems::InstallInterruptHandler();  // SIGINT: a consistent folder whose summary says interrupted
          const problems::Problem problem = problems::LoadProblemFile(args->file, common.sets);
          const problems::Simulator* simulator = problems::FindSimulator(problem.controller_kind);
          if (simulator == nullptr) {
@@ -56,7 +57,6 @@ const bool kRegistered = RegisterCommand(
          std::filesystem::create_directories(args->out, ec);
          if (ec || !std::filesystem::is_directory(args->out))
            throw std::runtime_error("cannot create the results folder '" + args->out + "'");
-         problems::InstallInterruptHandler();  // SIGINT: a consistent folder whose summary says interrupted
          problems::ProgressReporter progress = problems::ProgressReporter::Automatic(common.json);
          problems::SimulateRequest request;
          request.problem = &problem;

@@ -1,0 +1,182 @@
+// Issue 24, "nothing lost on faults", through the built tool: a results
+// folder that cannot be written and a file-size limit (ulimit -f: the tool
+// ignores SIGXFSZ, so the write fails with EFBIG) give exit status 1, a
+// message and one JSON object, and leave no partial file (every file there
+// is complete: written to a temporary file, then renamed); a SIGINT sent
+// during a long `simulate` or `reproduce` leaves a consistent folder whose
+// summary says `interrupted`.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "support/checkers.h"
+
+extern char** environ;
+
+namespace concord {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::RunCommand;
+using testing::SourcePath;
+
+fs::path Scratch(const std::string& name) {
+  const fs::path d = fs::path(CONCORD_BINARY_DIR) / "test-output" / "output_faults" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+// No temporary file anywhere under `dir` (the atomic writer's ".NAME.tmp.PID.N").
+::testing::AssertionResult NoTemporaryFiles(const fs::path& dir) {
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos)
+      return ::testing::AssertionFailure() << "partial file left: " << e.path();
+  return ::testing::AssertionSuccess();
+}
+
+// Every file a summary lists is there, and the summary says how the run ended.
+::testing::AssertionResult ConsistentFolder(const fs::path& dir, const std::string& status) {
+  if (!fs::exists(dir / "summary.json")) return ::testing::AssertionFailure() << "no summary.json in " << dir;
+  const json s = json::parse(Slurp(dir / "summary.json"));
+  if (s.value("status", "") != status) return ::testing::AssertionFailure() << "status " << s["status"];
+  for (const auto& f : s.at("files"))
+    if (!fs::exists(dir / f.get<std::string>())) return ::testing::AssertionFailure() << "listed, absent: " << f;
+  return NoTemporaryFiles(dir);
+}
+
+// The command that runs the tool where `dir`'s permissions bind: as it is,
+// or, for root (whom permissions do not bind), as nobody through setpriv.
+std::string AsUnprivileged() {
+  if (::geteuid() != 0) return "";
+  const std::string prefix = "setpriv --reuid=65534 --regid=65534 --clear-groups -- ";
+  const auto probe = RunCommand(prefix + "test -x " + Quote(CONCORD_TOOL) + " -a -r " +
+                                Quote(SourcePath("problems/data/thesis_ch6.yaml")));
+  return probe.exit_code == 0 ? prefix : "unavailable";
+}
+
+TEST(OutputFaults, ReadOnlyFolderIsExitOneAndLeavesNothing) {
+  const std::string prefix = AsUnprivileged();
+  if (prefix == "unavailable") GTEST_SKIP() << "root without setpriv access for nobody: permissions cannot bind";
+  const fs::path d = Scratch("read_only");
+  const fs::path ro = d / "ro";
+  fs::create_directories(ro);
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                          fs::perms::others_read | fs::perms::others_exec);
+  const std::string problem = Quote(SourcePath("problems/data/thesis_ch6.yaml"));
+  const auto sim = RunCommand(prefix + Quote(CONCORD_TOOL) + " simulate " + problem +
+                              " --set time.horizon_s=0.2 --json --out " + Quote(ro.string()));
+  EXPECT_TRUE(testing::IsRunTimeFaultAnswer(sim, "Permission denied"));
+  const auto design = RunCommand(prefix + Quote(CONCORD_TOOL) + " design " + problem + " --json -o " +
+                                 Quote((ro / "gains.json").string()));
+  EXPECT_TRUE(testing::IsRunTimeFaultAnswer(design, "Permission denied"));
+  EXPECT_TRUE(fs::is_empty(ro)) << "a read-only folder got a file";
+  fs::permissions(ro, fs::perms::owner_all);
+}
+
+TEST(OutputFaults, FileSizeLimitIsExitOneAndLeavesNoPartialFile) {
+  const fs::path d = Scratch("file_size");
+  const fs::path out = d / "run";
+  // 16 KiB: the summary and the barrier series fit, the 2 s of states (about 40 KB) do not.
+  const auto r = RunCommand("bash -c " + Quote("ulimit -f 16; exec " + Quote(CONCORD_TOOL) + " simulate " +
+                                               SourcePath("problems/data/thesis_ch6.yaml") +
+                                               " --set time.horizon_s=2 --json --out " + out.string()));
+  EXPECT_TRUE(testing::IsRunTimeFaultAnswer(r, "File too large"));
+  ASSERT_TRUE(fs::is_directory(out));
+  EXPECT_TRUE(NoTemporaryFiles(out));
+  EXPECT_FALSE(fs::exists(out / "summary.json")) << "the run's summary was written after a failed write";
+  for (const auto& e : fs::directory_iterator(out)) EXPECT_LE(fs::file_size(e.path()), 16u * 1024u) << e.path();
+}
+
+// Starts the tool with `args` (stdout and stderr to files), sends SIGINT once
+// `ready` exists and `delay` has passed, and returns its exit status.
+int InterruptedRun(const std::vector<std::string>& args, const fs::path& ready, const fs::path& out,
+                   const fs::path& err) {
+  std::vector<std::string> all = {CONCORD_TOOL};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t io;
+  posix_spawn_file_actions_init(&io);
+  posix_spawn_file_actions_addopen(&io, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&io, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], &io, nullptr, argv.data(), environ) != 0) return -1;
+  posix_spawn_file_actions_destroy(&io);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(ready) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));  // into the loop
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(OutputFaults, SigintDuringSimulateLeavesAConsistentFolderMarkedInterrupted) {
+  const fs::path d = Scratch("sigint_simulate");
+  const fs::path run = d / "run";
+  const int code = InterruptedRun({"simulate", SourcePath("problems/data/ch6_swap_n100.yaml"), "--set",
+                                   "time.horizon_s=600", "--json", "--out", run.string()},
+                                  run, d / "out.txt", d / "err.txt");
+  EXPECT_EQ(code, 1) << Slurp(d / "err.txt");
+  const json answer = json::parse(Slurp(d / "out.txt"));  // the one JSON object: the summary
+  EXPECT_EQ(answer.at("status"), "interrupted");
+  EXPECT_FALSE(answer.at("completed").get<bool>());
+  EXPECT_LT(answer.at("t_reached_s").get<double>(), 600.0);
+  EXPECT_TRUE(ConsistentFolder(run, "interrupted"));
+  // The series end where the run stopped (the scenario records every 0.5 s).
+  std::ifstream states(run / "states.csv");
+  std::string line, last;
+  while (std::getline(states, line)) last = line;
+  const double t_last = std::stod(last.substr(0, last.find(','))), t_reached = answer.at("t_reached_s").get<double>();
+  EXPECT_LE(t_last, t_reached + 1e-9);
+  EXPECT_GT(t_last, t_reached - 0.5 - 1e-9);
+}
+
+TEST(OutputFaults, SigintDuringReproduceWritesTheReportMarkedInterrupted) {
+  const fs::path d = Scratch("sigint_reproduce");
+  fs::create_directories(d / "problems");
+  fs::copy_file(SourcePath("problems/data/ch6_swap_n100.yaml"), d / "problems" / "a_swap.yaml");
+  fs::copy_file(SourcePath("problems/data/thesis_ch6.yaml"), d / "problems" / "b_thesis.yaml");
+  const fs::path report = d / "report";
+  const int code = InterruptedRun({"reproduce", "--problems", (d / "problems").string(), "--out", report.string(),
+                                   "--set", "time.horizon_s=600", "--json"},
+                                  report / "ch6_swap_n100" / "simulation", d / "out.txt", d / "err.txt");
+  EXPECT_EQ(code, 1) << Slurp(d / "err.txt");
+  const json answer = json::parse(Slurp(d / "out.txt"));
+  EXPECT_TRUE(answer.at("interrupted").get<bool>());
+  const json s = json::parse(Slurp(report / "summary.json"));
+  EXPECT_TRUE(s.at("interrupted").get<bool>());
+  ASSERT_EQ(s.at("scenarios").size(), 2u);
+  EXPECT_EQ(s["scenarios"][1].at("status"), "interrupted");  // not run
+  EXPECT_TRUE(fs::exists(report / "index.html"));
+  EXPECT_TRUE(ConsistentFolder(report / "ch6_swap_n100" / "simulation", "interrupted"));
+}
+
+}  // namespace
+}  // namespace concord
