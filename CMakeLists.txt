@@ -15,6 +15,7 @@ option(CONCORD_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 option(CONCORD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BUILD_SHARED_LIBS "Build the concord libraries as shared libraries" ON)
 option(CONCORD_WERROR "Treat compiler warnings as errors (on in CI)" ON)
+option(CONCORD_BUILD_FUZZ "Build the libFuzzer targets of fuzz/ (clang, in its own build folder; fuzz/README.md)" OFF)
 set(CONCORD_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
     CACHE PATH "Public accuracy suites (SDPLIB, CAREX/DAREX, Maros-Meszaros); see tests/data/README.md")
 
@@ -47,6 +48,15 @@ add_library(concord_warnings INTERFACE)
 target_compile_options(concord_warnings INTERFACE -Wall -Wextra $<$<BOOL:${CONCORD_WERROR}>:-Werror>)
 if(CONCORD_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# The fuzz build: everything instrumented for libFuzzer's coverage, under ASan + UBSan.
+if(CONCORD_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CONCORD_BUILD_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14 (fuzz/README.md)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -171,6 +181,45 @@ if(CONCORD_BUILD_TESTS)
              -DDATADIR=${CMAKE_INSTALL_DATADIR}
              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/RunInstallTest.cmake)
   set_tests_properties(install.consumer_project PROPERTIES TIMEOUT 900)
+endif()
+
+# ---- fuzzing ---------------------------------------------------------------
+# One libFuzzer target per reader (fuzz/README.md), each with its seed
+# corpus: the shipped files it reads, plus fuzz/corpus/<target> and the
+# crashers found, fuzz/regressions/<target>. The default build replays all of
+# them through the same target code on every test run (fuzz.replay_<target>).
+set(concord_fuzz_targets problem sdpa riccati gains identify_csv dense_qp2d)
+set(concord_fuzz_seeds_problem problems/data)
+set(concord_fuzz_seeds_sdpa tests/data/sdplib tests/design/data)
+set(concord_fuzz_seeds_riccati tests/data/riccati)
+set(concord_fuzz_seeds_gains tests/gains/data examples/data)
+set(concord_fuzz_seeds_identify_csv)
+set(concord_fuzz_seeds_dense_qp2d)
+function(concord_fuzz_executable target name)
+  set(srcs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_${name}.cc ${ARGN})
+  if(name STREQUAL "dense_qp2d")
+    list(APPEND srcs ${CMAKE_CURRENT_SOURCE_DIR}/tests/support/qp2d_enumeration.cc)
+  endif()
+  add_executable(${target} ${srcs})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_link_libraries(${target} PRIVATE concord::problems concord::design concord::online concord::gains
+                        concord_warnings)
+endfunction()
+if(CONCORD_BUILD_FUZZ)
+  foreach(name IN LISTS concord_fuzz_targets)
+    concord_fuzz_executable(fuzz_${name} ${name})
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+elseif(CONCORD_BUILD_TESTS)
+  foreach(name IN LISTS concord_fuzz_targets)
+    concord_fuzz_executable(fuzz_replay_${name} ${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/replay_main.cc)
+    set(dirs)
+    foreach(d IN LISTS concord_fuzz_seeds_${name} ITEMS fuzz/corpus/${name} fuzz/regressions/${name})
+      list(APPEND dirs ${CMAKE_CURRENT_SOURCE_DIR}/${d})
+    endforeach()
+    add_test(NAME fuzz.replay_${name} COMMAND fuzz_replay_${name} ${dirs})
+    set_tests_properties(fuzz.replay_${name} PROPERTIES TIMEOUT 600)
+  endforeach()
 endif()
 
 # ---- benchmarks ----------------------------------------------------------

@@ -201,12 +201,15 @@ bool ParseCell(const std::string& cell, double* v) {
 }  // namespace
 
 HysteresisRecord ReadHysteresisRecordCsv(const std::string& path) {
+  return ParseHysteresisRecordCsv(io::ReadInputFile(path, "identification record"), path);
+}
+
+HysteresisRecord ParseHysteresisRecordCsv(std::string_view text, const std::string& path) {
   static const char* const kNames[3] = {"t", "omega", "u"};
-  const std::string text = io::ReadInputFile(path, "identification record");
   io::CheckText(text, path);
   std::vector<double> cols[3];
   int column_of[3] = {0, 1, 2};  // file column of t, omega, u
-  std::istringstream in(text);
+  std::istringstream in{std::string(text)};
   std::string line;
   int line_no = 0;
   bool first_content = true;

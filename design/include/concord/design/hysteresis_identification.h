@@ -30,6 +30,7 @@
 #include <array>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "concord/models/status.h"
@@ -103,5 +104,7 @@ struct HysteresisRecord {
   Eigen::VectorXd t, omega, u;
 };
 HysteresisRecord ReadHysteresisRecordCsv(const std::string& path);
+// The same from the file's text; `source` names it in messages.
+HysteresisRecord ParseHysteresisRecordCsv(std::string_view text, const std::string& source = "<string>");
 
 }  // namespace concord::design
