@@ -46,8 +46,9 @@ endif()
 # ---- warnings and sanitizers ---------------------------------------------
 add_library(concord_warnings INTERFACE)
 target_compile_options(concord_warnings INTERFACE -Wall -Wextra $<$<BOOL:${CONCORD_WERROR}>:-Werror>)
+set(CONCORD_SANITIZER_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
 if(CONCORD_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(${CONCORD_SANITIZER_FLAGS})
   add_link_options(-fsanitize=address,undefined)
 endif()
 # The fuzz build: everything instrumented for libFuzzer's coverage, under ASan + UBSan.
@@ -137,6 +138,10 @@ if(CONCORD_BUILD_TESTS)
     CONCORD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     CONCORD_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
     CONCORD_TOOL="$<TARGET_FILE:concord>")
+  # A test may size its work for the sanitizer build (e.g. Chapter 5's horizons).
+  if(CONCORD_SANITIZE)
+    target_compile_definitions(concord_test_support PUBLIC CONCORD_SANITIZE_BUILD=1)
+  endif()
   foreach(src IN LISTS concord_test_srcs)
     file(RELATIVE_PATH rel "${CMAKE_CURRENT_SOURCE_DIR}/tests" "${src}")
     get_filename_component(dir "${rel}" DIRECTORY)
@@ -171,7 +176,12 @@ if(CONCORD_BUILD_TESTS)
     set_tests_properties(examples.${stem} PROPERTIES TIMEOUT 600)  # as the suites: sanitizer builds are slow
   endforeach()
 
-  # tests/install: install into a scratch prefix, then build and run a consumer project.
+  # tests/install: install into a scratch prefix, then build and run a consumer project
+  # (with the sanitizer flags of a sanitizer build, whose libraries need them).
+  set(install_test_sanitizer_flags "")
+  if(CONCORD_SANITIZE)
+    string(JOIN " " install_test_sanitizer_flags ${CONCORD_SANITIZER_FLAGS})
+  endif()
   add_test(NAME install.consumer_project
            COMMAND ${CMAKE_COMMAND}
              -DCONCORD_BINARY_DIR=${CMAKE_CURRENT_BINARY_DIR}
@@ -179,6 +189,7 @@ if(CONCORD_BUILD_TESTS)
              -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
              -DCONFIG=$<CONFIG>
              -DDATADIR=${CMAKE_INSTALL_DATADIR}
+             "-DSANITIZER_FLAGS=${install_test_sanitizer_flags}"
              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/RunInstallTest.cmake)
   set_tests_properties(install.consumer_project PROPERTIES TIMEOUT 900)
 endif()

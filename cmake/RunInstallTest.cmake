@@ -17,8 +17,12 @@ macro(run)
   endif()
 endmacro()
 run(${CMAKE_COMMAND} --install "${CONCORD_BINARY_DIR}" --prefix "${prefix}" --config ${CONFIG})
+# A sanitizer build's libraries need a consumer built with the same flags
+# (SANITIZER_FLAGS; empty otherwise).
+set(sanitizer_flags "${SANITIZER_FLAGS}")
 run(${CMAKE_COMMAND} -S "${CONSUMER_SOURCE_DIR}" -B "${WORK_DIR}/build"
     -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=${CONFIG}
+    "-DCMAKE_CXX_FLAGS=${sanitizer_flags}" "-DCMAKE_EXE_LINKER_FLAGS=${sanitizer_flags}"
     -DCONCORD_EXAMPLE=${examples}/chapter6_zbf_qp.cc)
 run(${CMAKE_COMMAND} --build "${WORK_DIR}/build" --config ${CONFIG})
 run("${WORK_DIR}/build/concord_consumer" "${examples}/data/chapter6_gains.json")

@@ -81,7 +81,17 @@ void ExpectTracks(const nlohmann::json& j, int code, double rms_bound) {
   EXPECT_GT(j["max_abs_input"].get<double>(), 0.0);
 }
 
+// Under ASan + UBSan (CONCORD_SANITIZE_BUILD, set by CONCORD_SANITIZE) the
+// stiff runs are several times slower: half the horizon, whose last fifth
+// [0.4, 0.5] s is still after the transient (settled by ~0.3 s), and a
+// shorter finely sampled run for the figures.
+#ifdef CONCORD_SANITIZE_BUILD
+const std::vector<std::string> kShort = {"time.horizon_s=0.5", "time.step_s=0.01"};
+constexpr double kFineHorizon = 0.2;
+#else
 const std::vector<std::string> kShort = {"time.horizon_s=1", "time.step_s=0.01"};
+constexpr double kFineHorizon = 0.5;
+#endif
 
 // Case 1 (square): bound 1 % of the leader's amplitude 0.2.
 TEST(Chapter5Scenarios, Case1KeepsTheConstraintsAndTracks) {
@@ -137,19 +147,21 @@ TEST(Chapter5Scenarios, CliRejectsTheExponentialNussbaumFromTheThesisStart) {
   EXPECT_EQ(ok.exit_code, 0) << ok.out << ok.err;
 }
 
-// The figures are thinned, the CSVs are not: 0.5 s sampled every 0.1 ms is
-// 5001 rows in states.csv, while each polyline of Fig. 5.5 keeps at most
+// The figures are thinned, the CSVs are not: 0.5 s (0.2 s under the
+// sanitizers) sampled every 0.1 ms is 5001 (2001) rows in states.csv, while
+// each polyline of Fig. 5.5 keeps at most
 // 4 points per pixel column of the 720-pixel-wide picture (first, lowest,
 // highest, last) and at least one per column the samples cover.
 TEST(Chapter5Scenarios, FiguresThinTheSamplesTheCsvKeepsThemAll) {
   int code = -1;
-  const nlohmann::json j = Simulate("thesis_ch5_case1", {"time.horizon_s=0.5", "time.step_s=0.0001"}, &code);
+  const nlohmann::json j =
+      Simulate("thesis_ch5_case1", {"time.horizon_s=" + std::to_string(kFineHorizon), "time.step_s=0.0001"}, &code);
   ASSERT_EQ(code, 0) << j.dump();
   std::ifstream csv(OutDir("thesis_ch5_case1") / "states.csv");
   std::string line;
   int rows = -1;  // the header
   while (std::getline(csv, line)) ++rows;
-  EXPECT_EQ(rows, 5001);
+  EXPECT_EQ(rows, static_cast<int>(std::lround(kFineHorizon / 0.0001)) + 1);
   std::ifstream svg(OutDir("thesis_ch5_case1") / "fig5_5_x11.svg");
   const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
   int polylines = 0;
