@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "concord/design/sdpa_format.h"
 #include "internal/validate_or_throw.h"
 
 namespace concord::design {
@@ -115,6 +116,18 @@ AnalysisResult SolveAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<cons
     r.Psi = r.variables.Psi.size() ? r.variables.Psi : Eigen::MatrixXd::Identity(data.n(), data.n());
   }
   return r;
+}
+
+void ExportAnalysisLmiSdpa(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
+                           const std::string& path, const Theorem21Options& options) {
+  std::ostringstream comment;
+  comment.precision(17);
+  comment << "concord: analysis condition of Theorem 2.1 for K = [";
+  for (Eigen::Index c = 0; c < K.cols(); ++c)
+    for (Eigen::Index r = 0; r < K.rows(); ++r) comment << (r + c ? " " : "") << K(r, c);
+  comment << "] (column-major), minimise gamma^2; eps=" << data.epsilon << " tau_M=" << data.tau_max
+          << "; variables P Q R Z Psi (upper triangles), gamma2";
+  WriteSdpaFile(BuildAnalysisLmi(data, K, options).Lower(), path, comment.str());
 }
 
 double AnalysisInfeasibility(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,

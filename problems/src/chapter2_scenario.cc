@@ -33,6 +33,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <limits>
 #include <memory>
@@ -45,6 +46,7 @@
 #include "concord/problems/input_error.h"
 #include "concord/problems/scenario.h"
 #include "concord/problems/scenario_runner.h"
+#include "concord/problems/svg_plot.h"
 
 namespace concord::problems {
 namespace {
@@ -463,21 +465,101 @@ std::string Ch2ReportNotes(const Problem& p, const nlohmann::json&, const nlohma
     << ", tau_M = " << p.design.at("tau_max").get<double>() << ".</p>\n";
   if (design != nullptr && design->is_object() && design->contains("lmi_2_19")) {
     const nlohmann::json& d = *design;
-    h << "<p>Concord on that data: LMI (2.19) " << HtmlEscape(d["lmi_2_19"]["status"].get<std::string>())
-      << "; analysis condition with an NLopt gain search "
-      << HtmlEscape(d["analysis_search"]["status"].get<std::string>()) << " (gamma "
-      << HtmlEscape(d["analysis_search"]["gamma"].dump())
-      << "); epsilon_max = " << HtmlEscape(d["epsilon_max"]["epsilon"].dump()) << " ("
-      << HtmlEscape(d["epsilon_max"]["condition"].get<std::string>())
-      << ", (2.19) alone: " << HtmlEscape(d["epsilon_max"]["lmi_2_19"]["epsilon"].dump())
-      << "); tau_max_max at the file's epsilon = " << HtmlEscape(d["tau_max_max"]["tau_max"].dump()) << ".";
+    h << "<p>Concord on that data: LMI (2.19) " << HtmlEscape(d["lmi_2_19"]["status"].get<std::string>());
+    if (d.contains("analysis_search"))  // objective min_gamma
+      h << "; analysis condition with an NLopt gain search "
+        << HtmlEscape(d["analysis_search"]["status"].get<std::string>()) << " (gamma "
+        << HtmlEscape(d["analysis_search"]["gamma"].dump())
+        << "); epsilon_max = " << HtmlEscape(d["epsilon_max"]["epsilon"].dump()) << " ("
+        << HtmlEscape(d["epsilon_max"]["condition"].get<std::string>())
+        << ", (2.19) alone: " << HtmlEscape(d["epsilon_max"]["lmi_2_19"]["epsilon"].dump())
+        << "); tau_max_max at the file's epsilon = " << HtmlEscape(d["tau_max_max"]["tau_max"].dump());
+    if (d.contains("max_epsilon"))  // objective max_epsilon
+      h << "; the gain certifying the largest epsilon at tau_M: epsilon = "
+        << HtmlEscape(BriefValueText(d["max_epsilon"]["epsilon"]))
+        << ", gamma = " << HtmlEscape(BriefValueText(d["max_epsilon"]["gamma"]));
+    h << ".";
     if (d.contains("thesis"))
       h << " The printed K gives spectral radii of A − λBK "
         << HtmlEscape(d["thesis"]["spectral_radius_A_minus_lambda_BK"].dump())
         << " for λ = " << HtmlEscape(d["thesis"]["lambdas"].dump()) << ".";
     h << "</p>\n";
   }
+  if (design != nullptr && design->contains("front") && (*design)["front"]["knee"].is_number_integer()) {
+    const nlohmann::json& f = (*design)["front"];
+    const nlohmann::json& k = f["along_epsilon"]["points"][f["knee"].get<int>()];
+    h << "<p>Trade-off (objective front): the knee of gamma(epsilon) at tau_M = "
+      << HtmlEscape(BriefValueText(f["along_epsilon"]["tau_max"]))
+      << " is epsilon = " << HtmlEscape(BriefValueText(k["epsilon"]))
+      << " with gamma = " << HtmlEscape(BriefValueText(k["gamma"]))
+      << " (certificate re-checked: " << HtmlEscape(BriefValueText(k["certificate"]["passed"])) << ", worst margin "
+      << HtmlEscape(BriefValueText(k["certificate"]["worst_margin"])) << "); its transmission ratio "
+      << HtmlEscape(BriefValueText(k["simulation"]["transmission_ratio"])) << " against 1 for the periodic controller. "
+      << HtmlEscape(f["knee_rule"].get<std::string>()) << ".</p>\n";
+  }
   return h.str();
+}
+
+// The front of the design (objective front): ε_max over τ_M, and γ(ε) and the
+// transmission ratio at one τ_M, with the knee marked.
+std::vector<std::string> Ch2FrontFigures(const Problem&, const nlohmann::json* design,
+                                         const std::filesystem::path& dir) {
+  if (design == nullptr || !design->contains("front")) return {};
+  const nlohmann::json& f = (*design)["front"];
+  const auto points = [](const nlohmann::json& list, const char* x_key, const char* y_key) {
+    PlotSeries s{"", {}, {}, false};
+    for (const auto& q : list)
+      if (q.contains("certificate") && q["certificate"].value("passed", false) && q[y_key].is_number()) {
+        s.x.push_back(q[x_key].get<double>());
+        s.y.push_back(q[y_key].get<double>());
+      }
+    return s;
+  };
+  std::vector<std::string> names;
+  PlotSeries over = points(f["over_tau"], "tau_max", "epsilon");
+  over.label = "largest certified epsilon";
+  PlotSeries over_marks = over;
+  over_marks.markers = true;
+  over_marks.label = "";
+  PlotOptions o1;
+  o1.title = "Front: the largest event threshold certified at each delay bound (analysis condition of Theorem 2.1)";
+  o1.x_label = "tau_M (steps)";
+  o1.y_label = "epsilon_max";
+  WriteSvgPlot((dir / "front_epsilon_max_vs_tau.svg").string(), {over, over_marks}, o1);
+  names.push_back("front_epsilon_max_vs_tau.svg");
+
+  const nlohmann::json& along = f["along_epsilon"]["points"];
+  PlotSeries gamma = points(along, "epsilon", "gamma");
+  gamma.label = "smallest certified gamma";
+  std::vector<PlotSeries> g{gamma};
+  PlotSeries ratio{"transmission ratio (event-triggered)", {}, {}, false};
+  for (const auto& q : along)
+    if (q.contains("simulation")) {
+      ratio.x.push_back(q["epsilon"].get<double>());
+      ratio.y.push_back(q["simulation"]["transmission_ratio"].get<double>());
+    }
+  if (f["knee"].is_number_integer()) {
+    const nlohmann::json& k = along[f["knee"].get<int>()];
+    g.push_back({"knee", {k["epsilon"].get<double>()}, {k["gamma"].get<double>()}, true});
+  }
+  PlotOptions o2;
+  o2.title = "Front at tau_M = " + BriefValueText(f["along_epsilon"]["tau_max"]) + ": gamma(epsilon)";
+  o2.x_label = "epsilon (event threshold of (2.10))";
+  o2.y_label = "gamma";
+  o2.log_y = true;
+  WriteSvgPlot((dir / "front_gamma_vs_epsilon.svg").string(), g, o2);
+  names.push_back("front_gamma_vs_epsilon.svg");
+  if (!ratio.x.empty()) {
+    PlotSeries periodic{"periodic (every step)", {ratio.x.front(), ratio.x.back()}, {1.0, 1.0}, false};
+    PlotOptions o3;
+    o3.title = "Front at tau_M = " + BriefValueText(f["along_epsilon"]["tau_max"]) +
+               ": simulated transmission ratio at each certified epsilon";
+    o3.x_label = "epsilon (event threshold of (2.10))";
+    o3.y_label = "transmissions / (N steps)";
+    WriteSvgPlot((dir / "front_transmission_vs_epsilon.svg").string(), {ratio, periodic}, o3);
+    names.push_back("front_transmission_vs_epsilon.svg");
+  }
+  return names;
 }
 
 const bool kRegistered = RegisterScenario([] {
@@ -498,6 +580,7 @@ const bool kRegistered = RegisterScenario([] {
                       "periodic.final_scaled_disagreement",
                       "gain.gamma"};
   k.report_notes = Ch2ReportNotes;
+  k.report_figures = Ch2FrontFigures;
   return k;
 }());
 

@@ -256,13 +256,13 @@ bool RegisterScenario(ScenarioKind kind) {
              (f.ends_with(".svg") ? sec.figures : sec.links).push_back(v.name + "/" + f);
          }
          std::ostringstream html;
-         if (k->report_notes) {
-           const nlohmann::json& nominal = runs.front().summary;
-           const nlohmann::json* design = ctx.design_report != nullptr
-                                              ? ctx.design_report
-                                              : (nominal.contains("design") ? &nominal["design"] : nullptr);
-           html << k->report_notes(p, nominal, design);
-         }
+         const nlohmann::json& nominal = runs.front().summary;
+         const nlohmann::json* design = ctx.design_report != nullptr
+                                            ? ctx.design_report
+                                            : (nominal.contains("design") ? &nominal["design"] : nullptr);
+         if (k->report_notes) html << k->report_notes(p, nominal, design);
+         if (k->report_figures)
+           for (const std::string& f : k->report_figures(p, design, ctx.scenario_dir)) sec.figures.push_back(f);
          bool all = true;
          for (const Done& d : runs) {
            const std::string prefix = variants.empty() ? "" : d.name + ".";

@@ -46,6 +46,21 @@ const bool kRegistered = [] {
   d.Int("search_evaluations", "objective evaluations of each NLopt gain search (analysis condition)")
       .Positive()
       .Default(60);
+  d.String("objective",
+           "min_gamma: the smallest γ at (epsilon, tau_max), the thesis' design; max_epsilon: the gain certifying "
+           "the largest ε at tau_max (fewest transmissions); front: ε_max over front_tau_max and γ(ε) at tau_max, "
+           "the gains file carrying the knee of γ(ε)")
+      .Choices({"min_gamma", "max_epsilon", "front"})
+      .Default("min_gamma");
+  d.Matrix("start_K", "m", "n", "one more start of the gain searches (e.g. a front's knee gain)").DefaultDoc("absent");
+  d.Int("max_epsilon_evaluations", "SDP solves of the search over K at each ε probe of max_epsilon and front")
+      .Positive()
+      .Default(24);
+  d.Vector("front_tau_max", "any", "front: the τ_M grid (increasing, > 0)")
+      .Positive()
+      .Default(nlohmann::json::array({0.25, 0.5, 0.75, 1.0}));
+  d.Int("front_epsilon_points", "front: points of γ(ε) at tau_max, ε_j = ε_max·j/points").Positive().Default(4);
+  d.Int("front_evaluations", "front: objective evaluations of the γ search at each ε_j").Positive().Default(20);
   k.check = [](const Problem& p) {
     const auto& scales = p.controller["scales"];
     for (size_t i = 0; i < scales.size(); ++i)

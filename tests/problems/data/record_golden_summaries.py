@@ -24,6 +24,8 @@ ROOT = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
 CASES = [
     ("thesis_ch2", "thesis_ch2.yaml", ["design.search_evaluations=12"]),
     ("thesis_ch2_printed_gain", "thesis_ch2.yaml", ["controller.gain=thesis"]),
+    ("thesis_ch2_tradeoff", "thesis_ch2_tradeoff.yaml",
+     ["design.front_tau_max=[0.5,1.0]", "design.front_epsilon_points=2", "design.front_evaluations=8"]),
     ("thesis_ch3", "thesis_ch3.yaml", []),
     ("ch3_third_order", "ch3_third_order.yaml", []),
     ("thesis_ch4", "thesis_ch4.yaml", []),
@@ -66,6 +68,8 @@ def main():
         if only and name not in only:
             out["cases"].append(kept[name])
             continue
+        if only:
+            print(name, "re-recorded", file=sys.stderr)
         with tempfile.TemporaryDirectory() as d:
             cmd = [concord, "simulate", os.path.join(ROOT, "problems", "data", file), "--out", d, "--json"]
             for s in sets:

@@ -52,6 +52,10 @@ LmiProblem BuildAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Ei
                             const Theorem21Options& options = {});
 AnalysisResult SolveAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
                                 const Theorem21Options& options = {});
+// Writes the SDP of the analysis condition for K in SDPA sparse format
+// (objective γ²), so that CSDP or SDPA can re-solve it.
+void ExportAnalysisLmiSdpa(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
+                           const std::string& path, const Theorem21Options& options = {});
 // Infeasibility measure for a gain search: min s s.t. Φ_a(λ_i) ⪯ s I,
 // P, Q, R, Z, Ψ ⪰ I, tr(P + Q + R + Z + Ψ) ≤ trace_bound, 0 ≤ γ² ≤ 1e4
 // (s < 0 ⇔ the condition is feasible up to that normalisation). NaN when

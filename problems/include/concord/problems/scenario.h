@@ -13,6 +13,7 @@
 // simulation's run, so no scenario runs twice.
 
 #include <Eigen/Core>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -124,6 +125,11 @@ struct ScenarioKind {
   std::function<std::vector<ScenarioVariant>(const Problem&)> variants;
   // (problem, nominal summary, the design report or null)
   std::function<std::string(const Problem&, const nlohmann::json& summary, const nlohmann::json* design)> report_notes;
+  // Figures of the design (e.g. Chapter 2's front), written into `dir`; their
+  // names relative to it.
+  std::function<std::vector<std::string>(const Problem&, const nlohmann::json* design,
+                                         const std::filesystem::path& dir)>
+      report_figures;
 };
 
 // Registers the kind's simulator and report section (scenario_registry.h).
