@@ -4,7 +4,8 @@ tests/problems/golden_summaries_test.cc: runs `concord simulate FILE
 --set ... --out DIR --json` for each case below and writes
 golden_summaries.json next to this script.
 
-Usage: /usr/bin/python3 record_golden_summaries.py PATH/TO/concord
+Usage: /usr/bin/python3 record_golden_summaries.py PATH/TO/concord [CASE ...]
+(with CASE names: re-record only those cases, keeping the others as recorded)
 
 What is kept: the summary printed by `concord simulate --json`, without the
 keys that are not results of the run (timings, file lists, messages, the
@@ -23,6 +24,8 @@ ROOT = os.path.normpath(os.path.join(HERE, "..", "..", ".."))
 CASES = [
     ("thesis_ch2", "thesis_ch2.yaml", ["design.search_evaluations=12"]),
     ("thesis_ch2_printed_gain", "thesis_ch2.yaml", ["controller.gain=thesis"]),
+    ("thesis_ch2_tradeoff", "thesis_ch2_tradeoff.yaml",
+     ["design.front_tau_max=[0.5,1.0]", "design.front_epsilon_points=2", "design.front_evaluations=8"]),
     ("thesis_ch3", "thesis_ch3.yaml", []),
     ("ch3_third_order", "ch3_third_order.yaml", []),
     ("thesis_ch4", "thesis_ch4.yaml", []),
@@ -54,8 +57,19 @@ def strip(value):
 
 def main():
     concord = os.path.abspath(sys.argv[1])
+    only = set(sys.argv[2:])
+    path = os.path.join(HERE, "golden_summaries.json")
+    kept = {}
+    if only:
+        with open(path) as f:
+            kept = {c["name"]: c for c in json.load(f)["cases"]}
     out = {"recorded_with": "record_golden_summaries.py", "cases": []}
     for name, file, sets in CASES:
+        if only and name not in only:
+            out["cases"].append(kept[name])
+            continue
+        if only:
+            print(name, "re-recorded", file=sys.stderr)
         with tempfile.TemporaryDirectory() as d:
             cmd = [concord, "simulate", os.path.join(ROOT, "problems", "data", file), "--out", d, "--json"]
             for s in sets:
@@ -67,7 +81,7 @@ def main():
         out["cases"].append({"name": name, "file": file, "sets": sets, "exit_code": run.returncode,
                              "summary": strip(summary)})
         print(name, run.returncode, file=sys.stderr)
-    with open(os.path.join(HERE, "golden_summaries.json"), "w") as f:
+    with open(path, "w") as f:
         json.dump(out, f, indent=1, sort_keys=True)
         f.write("\n")
 
