@@ -107,6 +107,18 @@ add_executable(concord ${concord_tool_srcs})
 target_link_libraries(concord PRIVATE concord::problems concord::design concord::online CLI11::CLI11
                       nlohmann_json::nlohmann_json concord_yaml_cpp concord_warnings)
 
+# ---- sweeps on MPI (built when MPI is found; the plain `concord` never links it)
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  concord_module(distributed PUBLIC_DEPS concord::problems nlohmann_json::nlohmann_json PRIVATE_DEPS MPI::MPI_CXX)
+  add_executable(concord-mpi ${CMAKE_CURRENT_SOURCE_DIR}/tools/concord-mpi/main.cc)
+  target_link_libraries(concord-mpi PRIVATE concord::distributed concord::problems MPI::MPI_CXX CLI11::CLI11
+                        nlohmann_json::nlohmann_json concord_warnings)
+  message(STATUS "concord: MPI found (${MPIEXEC_EXECUTABLE}); building concord::distributed and concord-mpi")
+else()
+  message(STATUS "concord: MPI not found; concord-mpi is not built")
+endif()
+
 # ---- examples ------------------------------------------------------------
 # Programs as an embedding user writes them (README.md, "Embedding a
 # controller"): each links the online library (which brings the gains reader)
@@ -148,6 +160,9 @@ if(CONCORD_BUILD_TESTS)
     if(dir MATCHES "^install")
       continue()
     endif()
+    if(dir MATCHES "^distributed" AND NOT TARGET concord_distributed)
+      continue()  # no MPI on this machine
+    endif()
     get_filename_component(stem "${rel}" NAME_WE)
     string(REGEX REPLACE "_test$" "" stem "${stem}")
     string(REPLACE "/" "_" dir "${dir}")
@@ -167,7 +182,15 @@ if(CONCORD_BUILD_TESTS)
     if(module STREQUAL "problems" OR dir MATCHES "^tools" OR test_text MATCHES "RunConcord")
       add_dependencies(${tgt} concord)  # these suites run the command-line tool
     endif()
-    gtest_discover_tests(${tgt} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    if(dir MATCHES "^distributed")
+      # mpirun with several ranks on two cores: alone, not beside other suites.
+      add_dependencies(${tgt} concord concord-mpi)
+      target_compile_definitions(${tgt} PRIVATE CONCORD_MPI_TOOL="$<TARGET_FILE:concord-mpi>"
+                                 CONCORD_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+      gtest_discover_tests(${tgt} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+    else()
+      gtest_discover_tests(${tgt} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    endif()
   endforeach()
 
   foreach(src IN LISTS concord_example_srcs)
@@ -254,6 +277,10 @@ install(TARGETS concord_io concord_models concord_gains concord_design concord_o
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS concord RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET concord-mpi)
+  install(TARGETS concord_distributed LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(TARGETS concord-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 foreach(m io models gains design online problems)
   install(DIRECTORY ${m}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
