@@ -1,0 +1,82 @@
+// The 50-case version of the Chapter 6 Monte-Carlo safety campaign
+// (problems/data/sweeps/ch6_safety_campaign_small.yaml: N log-uniform on
+// [10, 50], random starts, goals, obstacles and speed limits, both QP
+// modes), run in process. The reference is the safety property the ZBF-QP
+// (6.24) is built to keep — the barriers (6.15) of every pair and every
+// obstacle stay non-negative, so every robot stays at least D_s from every
+// other and from every obstacle — checked on every case; and the table is
+// the committed one (problems/data/sweeps/results/ch6_safety_campaign_small,
+// recorded with `concord sweep` on this code), byte for byte.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "concord/problems/sweep_manifest.h"
+#include "concord/problems/sweep_runner.h"
+#include "concord/problems/sweep_table.h"
+#include "support/checkers.h"
+
+namespace concord::problems {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(SafetyCampaign, FiftyRandomScenesStaySafeInBothQpModes) {
+  const SweepManifest m =
+      LoadSweepManifest(concord::testing::SourcePath("problems/data/sweeps/ch6_safety_campaign_small.yaml"));
+  ASSERT_EQ(CaseCount(m), 50);
+  const fs::path out = fs::temp_directory_path() / ("concord_campaign_test_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const SweepRunStats stats = RunSweep(m, out);
+  EXPECT_EQ(stats.ran, 50);
+  const SweepTableSummary table = WriteSweepTable(m, out);
+  ASSERT_TRUE(table.written);
+  EXPECT_EQ(table.exit_code(), 0);
+
+  const nlohmann::json t = nlohmann::json::parse(Slurp(out / "results.json"));
+  ASSERT_EQ(t["rows"].size(), 50u);
+  int distributed = 0, centralized = 0, with_obstacles = 0;
+  long robots = 0, arrived = 0;
+  for (const auto& row : t["rows"]) {
+    const std::string id = "case " + row["case"].dump() + " (seed " + row["seed"].dump() + ")";
+    EXPECT_EQ(row["status"], "completed") << id;
+    EXPECT_GE(row["min_barrier"].get<double>(), 0.0) << id;
+    EXPECT_GE(row["min_clearance"].get<double>(), 0.0) << id;
+    if (!row["min_barrier_obstacles"].is_null()) {
+      ++with_obstacles;
+      EXPECT_GE(row["min_barrier_obstacles"].get<double>(), 0.0) << id;
+    }
+    const int n = row["num_agents"].get<int>();
+    EXPECT_GE(n, 10);
+    EXPECT_LE(n, 50);
+    // The speed limits β_i ≤ 0.8 m/s of the scene hold too (a small excess
+    // is the sampled double integrator between steps).
+    EXPECT_LE(row["max_speed_observed"].get<double>(), 0.8 * (1 + 1e-6)) << id;
+    (row["qp"] == "distributed" ? distributed : centralized) += 1;
+    EXPECT_EQ(row["qp"], row["seed"].get<int>() % 2 == 1 ? "distributed" : "centralized") << id;
+    robots += n;
+    arrived += row["arrived"].get<long>();
+  }
+  EXPECT_EQ(distributed, 25);
+  EXPECT_EQ(centralized, 25);
+  EXPECT_GE(with_obstacles, 10);
+  EXPECT_GT(arrived, robots / 2);  // most robots reach their goals in 15 s
+
+  const fs::path committed = concord::testing::SourcePath("problems/data/sweeps/results/ch6_safety_campaign_small");
+  EXPECT_EQ(Slurp(out / "results.csv"), Slurp(committed / "results.csv"));
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace concord::problems
