@@ -9,6 +9,7 @@
 #include "concord/io/atomic_file.h"
 #include "concord/problems/results_writer.h"
 #include "concord/problems/svg_plot.h"
+#include "concord/problems/sweep_export.h"
 #include "concord/problems/sweep_runner.h"
 
 namespace concord::problems {
@@ -55,15 +56,6 @@ ordered GridValue(const std::string& text) {
 }
 
 bool Numeric(const ordered& v) { return v.is_number() && std::isfinite(v.get<double>()); }
-
-std::string ShellQuote(const std::string& s) {
-  if (s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_./=:-+[]") ==
-      std::string::npos)
-    return s;
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 struct Row {
   long id;
@@ -211,8 +203,6 @@ SweepTableSummary WriteSweepTable(const SweepManifest& m, const fs::path& out) {
       return m.worst->ascending ? x < y : x > y;
     });
     if (static_cast<int>(worst.size()) > m.worst->count) worst.resize(m.worst->count);
-    std::error_code ec;
-    fs::create_directories(out / "worst", ec);
   }
 
   // The page.
@@ -236,23 +226,13 @@ SweepTableSummary WriteSweepTable(const SweepManifest& m, const fs::path& out) {
     for (const std::string& c : columns) h << "<th>" << HtmlEscape(c) << "</th>";
     h << "<th>files</th><th>re-run</th></tr>\n";
     for (const Row* r : worst) {
-      const SweepCase c = CaseById(m, r->id);
-      const CaseProblem p = MakeCaseProblem(m, c);
-      const SweepSource& source = m.sources[c.source];
-      char name[40];
-      std::snprintf(name, sizeof name, "case_%06ld%s", r->id,
-                    source.generator.empty() ? source.file.extension().string().c_str() : ".json");
-      io::WriteFileAtomically(out / "worst" / name, p.text);
-      std::string command = "concord simulate worst/" + std::string(name);
-      for (const std::string& s : p.sets) command += " --set " + ShellQuote(s);
-      if (!m.gains.empty()) command += " --gains " + ShellQuote(m.gains.string());
-      command += " --out " + std::string(name).substr(0, 11);
+      const ExportedCase e = ExportCase(m, CaseById(m, r->id), out, "worst");
       h << "<tr>";
       for (const std::string& col : columns)
         h << "<td>" << HtmlEscape(CsvField(r->values.contains(col) ? r->values[col] : ordered())) << "</td>";
       const std::string result = fs::relative(CaseResultPath(out, r->id), out).string();
-      h << "<td><a href=\"" << HtmlEscape(result) << "\">result</a> <a href=\"worst/" << HtmlEscape(name)
-        << "\">problem</a></td><td><code>" << HtmlEscape(command) << "</code></td></tr>\n";
+      h << "<td><a href=\"" << HtmlEscape(result) << "\">result</a> <a href=\"" << HtmlEscape(e.problem_file)
+        << "\">problem</a></td><td><code>" << HtmlEscape(e.command) << "</code></td></tr>\n";
     }
     h << "</table>\n";
   }

@@ -1,5 +1,6 @@
 // concord sweep MANIFEST.yaml --out DIR [--shard i/n] [--json]
 // concord sweep MANIFEST.yaml --out DIR --merge SHARD_DIR... [--json]
+// concord sweep MANIFEST.yaml --out DIR --export-cases
 // Runs a sweep's cases in this process (problems/sweep_runner.h), resuming
 // what DIR already holds, and writes the result table and the report page
 // (problems/sweep_table.h, docs/sweep_format.md). Exit status: 0 every case
@@ -13,6 +14,7 @@
 #include "concord/problems/input_error.h"
 #include "concord/problems/interrupt.h"
 #include "concord/problems/progress_reporter.h"
+#include "concord/problems/sweep_export.h"
 #include "concord/problems/sweep_manifest.h"
 #include "concord/problems/sweep_runner.h"
 #include "concord/problems/sweep_table.h"
@@ -25,6 +27,7 @@ struct SweepArgs {
   std::string out;
   std::string shard;
   std::vector<std::string> merge;
+  bool export_cases = false;
 };
 
 // Whether every case of the shard has a definite answer in DIR.
@@ -47,11 +50,24 @@ const bool kRegistered = RegisterCommand(
        sub->add_option("--shard", args->shard, "run shard i of n only (round-robin by case id), e.g. 2/8");
        sub->add_option("--merge", args->merge, "join these shard folders into --out, then write the table")
            ->expected(1, -1);
+       sub->add_flag("--export-cases", args->export_cases,
+                     "Run nothing: write every case's problem file (DIR/problems/) and its `concord simulate` "
+                     "command (DIR/commands.txt), for another job runner");
        return std::function<int()>([args, &common]() -> int {
          if (!args->shard.empty() && !args->merge.empty())
            throw problems::InputError("--merge", "cannot be combined with --shard", args->shard);
          const problems::SweepManifest m = problems::LoadSweepManifest(args->manifest);
          nlohmann::ordered_json report = {{"sweep", m.name}, {"cases", problems::CaseCount(m)}, {"out", args->out}};
+         if (args->export_cases) {
+           const long n = problems::ExportSweepCases(m, args->out, "concord");
+           report["exported"] = n;
+           if (common.json)
+             std::cout << report.dump() << '\n';
+           else
+             std::cout << "sweep " << m.name << ": " << n << " cases written to " << args->out
+                       << "/commands.txt (run them from that folder)\n";
+           return 0;
+         }
          std::string line = "sweep " + m.name + ": ";
          int index = 1, count = 1;
          if (!args->merge.empty()) {
