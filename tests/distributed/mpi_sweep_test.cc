@@ -22,13 +22,6 @@ namespace fs = std::filesystem;
 using concord::testing::RunCommand;
 using concord::testing::RunConcord;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string MpiRun(int ranks, const std::string& arguments) {
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
@@ -67,15 +60,16 @@ TEST_F(MpiSweep, TwoAndThreeRanksWriteTheSerialTable) {
     EXPECT_EQ(j["ranks"], ranks);
     EXPECT_EQ(j["ran"], 16);
     for (const char* file : {"results.csv", "results.json", "index.html"})
-      EXPECT_EQ(Slurp(out / file), Slurp(dir_ / "serial" / file)) << file << " on " << ranks << " ranks";
+      EXPECT_EQ(concord::testing::ReadText(out / file), concord::testing::ReadText(dir_ / "serial" / file))
+          << file << " on " << ranks << " ranks";
     // The cases were spread over every rank.
     std::set<std::string> workers;
-    std::istringstream timings(Slurp(out / "timings.csv"));
+    std::istringstream timings(concord::testing::ReadText(out / "timings.csv"));
     std::string line;
     std::getline(timings, line);
     while (std::getline(timings, line))
       workers.insert(line.substr(line.find(',') + 1, line.rfind(',') - line.find(',') - 1));
-    EXPECT_EQ(workers.size(), static_cast<size_t>(ranks)) << Slurp(out / "timings.csv");
+    EXPECT_EQ(workers.size(), static_cast<size_t>(ranks)) << concord::testing::ReadText(out / "timings.csv");
     // A rerun finds every case done.
     const auto again = RunCommand(MpiRun(ranks, "sweep " + manifest_ + " --out " + out.string() + " --json"));
     ASSERT_EQ(again.exit_code, 0) << again.err;

@@ -19,6 +19,7 @@
 #include "concord/io/input_file.h"
 #include "concord/io/input_limits.h"
 #include "concord/io/one_line.h"
+#include "support/checkers.h"
 
 namespace concord::io {
 namespace {
@@ -30,13 +31,6 @@ fs::path Scratch(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // Nothing but the named files in `dir` (no temporary file left behind).
@@ -120,7 +114,7 @@ TEST(WriteFileAtomically, ReplacesWholeAndLeavesNoTemporaryFile) {
   const fs::path d = Scratch("atomic");
   WriteFileAtomically(d / "a.json", "first");
   WriteFileAtomically(d / "a.json", "second, longer");
-  EXPECT_EQ(Slurp(d / "a.json"), "second, longer");
+  EXPECT_EQ(concord::testing::ReadText(d / "a.json"), "second, longer");
   EXPECT_TRUE(OnlyFiles(d, {"a.json"}));
 }
 
@@ -157,7 +151,7 @@ TEST(WriteFileAtomically, AFileSizeLimitIsAnErrorAndTheOldFileStays) {
   setrlimit(RLIMIT_FSIZE, &old);
   std::signal(SIGXFSZ, previous);
   EXPECT_NE(error.find("File too large"), std::string::npos) << error;
-  EXPECT_EQ(Slurp(d / "a.csv"), "old");
+  EXPECT_EQ(concord::testing::ReadText(d / "a.csv"), "old");
   EXPECT_TRUE(OnlyFiles(d, {"a.csv"}));
 }
 

@@ -25,13 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(SafetyCampaign, FiftyRandomScenesStaySafeInBothQpModes) {
   const SweepManifest m =
       LoadSweepManifest(concord::testing::SourcePath("problems/data/sweeps/ch6_safety_campaign_small.yaml"));
@@ -44,7 +37,7 @@ TEST(SafetyCampaign, FiftyRandomScenesStaySafeInBothQpModes) {
   ASSERT_TRUE(table.written);
   EXPECT_EQ(table.exit_code(), 0);
 
-  const nlohmann::json t = nlohmann::json::parse(Slurp(out / "results.json"));
+  const nlohmann::json t = nlohmann::json::parse(concord::testing::ReadText(out / "results.json"));
   ASSERT_EQ(t["rows"].size(), 50u);
   int distributed = 0, centralized = 0, with_obstacles = 0;
   long robots = 0, arrived = 0;
@@ -74,7 +67,7 @@ TEST(SafetyCampaign, FiftyRandomScenesStaySafeInBothQpModes) {
   EXPECT_GT(arrived, robots / 2);  // most robots reach their goals in 15 s
 
   const fs::path committed = concord::testing::SourcePath("problems/data/sweeps/results/ch6_safety_campaign_small");
-  EXPECT_EQ(Slurp(out / "results.csv"), Slurp(committed / "results.csv"));
+  EXPECT_EQ(concord::testing::ReadText(out / "results.csv"), concord::testing::ReadText(committed / "results.csv"));
   fs::remove_all(out);
 }
 

@@ -55,6 +55,21 @@ std::string SourcePath(const std::string& relative) {
   return ::testing::AssertionSuccess();
 }
 
+std::string ReadText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::filesystem::path ScratchFolder(const std::string& suite, const std::string& name) {
+  const std::filesystem::path d =
+      std::filesystem::path(::testing::TempDir()) / ("concord_" + suite + "_" + std::to_string(::getpid())) / name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
 CommandOutput RunCommand(const std::string& command_line) {
   static int counter = 0;
   const std::filesystem::path dir = std::filesystem::temp_directory_path();

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <filesystem>
 #include <string>
 
 namespace concord::testing {
@@ -14,6 +15,10 @@ namespace concord::testing {
 std::string DataPath(const std::string& relative);
 // Path of a file in the source tree.
 std::string SourcePath(const std::string& relative);
+// A file's whole contents (empty when it cannot be read).
+std::string ReadText(const std::filesystem::path& path);
+// An empty folder for a test's files: TempDir()/concord_<suite>_<pid>/<name>.
+std::filesystem::path ScratchFolder(const std::string& suite, const std::string& name);
 
 // ‖a − b‖_max ≤ tol.
 ::testing::AssertionResult MatricesNear(const Eigen::Ref<const Eigen::MatrixXd>& a,

@@ -41,13 +41,6 @@ fs::path Scratch(const std::string& name) {
   return d;
 }
 
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
 // No temporary file anywhere under `dir` (the atomic writer's ".NAME.tmp.PID.N").
@@ -61,7 +54,7 @@ std::string Quote(const std::string& s) { return "'" + s + "'"; }
 // Every file a summary lists is there, and the summary says how the run ended.
 ::testing::AssertionResult ConsistentFolder(const fs::path& dir, const std::string& status) {
   if (!fs::exists(dir / "summary.json")) return ::testing::AssertionFailure() << "no summary.json in " << dir;
-  const json s = json::parse(Slurp(dir / "summary.json"));
+  const json s = json::parse(concord::testing::ReadText(dir / "summary.json"));
   if (s.value("status", "") != status) return ::testing::AssertionFailure() << "status " << s["status"];
   for (const auto& f : s.at("files"))
     if (!fs::exists(dir / f.get<std::string>())) return ::testing::AssertionFailure() << "listed, absent: " << f;
@@ -143,8 +136,8 @@ TEST(OutputFaults, SigintDuringSimulateLeavesAConsistentFolderMarkedInterrupted)
   const int code = InterruptedRun({"simulate", SourcePath("problems/data/ch6_swap_n100.yaml"), "--set",
                                    "time.horizon_s=600", "--json", "--out", run.string()},
                                   run, d / "out.txt", d / "err.txt");
-  EXPECT_EQ(code, 1) << Slurp(d / "err.txt");
-  const json answer = json::parse(Slurp(d / "out.txt"));  // the one JSON object: the summary
+  EXPECT_EQ(code, 1) << concord::testing::ReadText(d / "err.txt");
+  const json answer = json::parse(concord::testing::ReadText(d / "out.txt"));  // the one JSON object: the summary
   EXPECT_EQ(answer.at("status"), "interrupted");
   EXPECT_FALSE(answer.at("completed").get<bool>());
   EXPECT_LT(answer.at("t_reached_s").get<double>(), 600.0);
@@ -167,10 +160,10 @@ TEST(OutputFaults, SigintDuringReproduceWritesTheReportMarkedInterrupted) {
   const int code = InterruptedRun({"reproduce", "--problems", (d / "problems").string(), "--out", report.string(),
                                    "--set", "time.horizon_s=600", "--json"},
                                   report / "ch6_swap_n100" / "simulation", d / "out.txt", d / "err.txt");
-  EXPECT_EQ(code, 1) << Slurp(d / "err.txt");
-  const json answer = json::parse(Slurp(d / "out.txt"));
+  EXPECT_EQ(code, 1) << concord::testing::ReadText(d / "err.txt");
+  const json answer = json::parse(concord::testing::ReadText(d / "out.txt"));
   EXPECT_TRUE(answer.at("interrupted").get<bool>());
-  const json s = json::parse(Slurp(report / "summary.json"));
+  const json s = json::parse(concord::testing::ReadText(report / "summary.json"));
   EXPECT_TRUE(s.at("interrupted").get<bool>());
   ASSERT_EQ(s.at("scenarios").size(), 2u);
   EXPECT_EQ(s["scenarios"][1].at("status"), "interrupted");  // not run

@@ -23,19 +23,7 @@ namespace fs = std::filesystem;
 using concord::testing::IsBadInputAnswer;
 using concord::testing::RunConcord;
 
-fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("concord_sweep_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path Scratch(const std::string& name) { return concord::testing::ScratchFolder("sweep", name); }
 
 fs::path WriteManifest(const fs::path& dir, const std::string& text) {
   const fs::path file = dir / "manifest.yaml";
@@ -54,9 +42,9 @@ worst: {metric: min_clearance, count: 2}
 )";
 
 std::map<std::string, std::string> Table(const fs::path& out) {
-  return {{"results.csv", Slurp(out / "results.csv")},
-          {"results.json", Slurp(out / "results.json")},
-          {"index.html", Slurp(out / "index.html")}};
+  return {{"results.csv", concord::testing::ReadText(out / "results.csv")},
+          {"results.json", concord::testing::ReadText(out / "results.json")},
+          {"index.html", concord::testing::ReadText(out / "index.html")}};
 }
 
 TEST(Sweep, SerialAndShardedRunsWriteTheSameTable) {
@@ -69,7 +57,7 @@ TEST(Sweep, SerialAndShardedRunsWriteTheSameTable) {
   EXPECT_EQ(j["table"]["definite"], 6);
 
   // The table: one row per case by id, seeds in the manifest's order, γ fastest.
-  const std::string csv = Slurp(dir / "serial" / "results.csv");
+  const std::string csv = concord::testing::ReadText(dir / "serial" / "results.csv");
   std::istringstream lines(csv);
   std::string header, row;
   std::getline(lines, header);
@@ -88,8 +76,10 @@ TEST(Sweep, SerialAndShardedRunsWriteTheSameTable) {
     EXPECT_EQ(f[10], "6");
   }
   EXPECT_EQ(seeds_and_gammas, (std::vector<std::string>{"1:3:0.5", "2:3:2", "3:1:0.5", "4:1:2", "5:2:0.5", "6:2:2"}));
-  EXPECT_EQ(Slurp(dir / "serial" / "results.csv").find("wall"), std::string::npos);  // no timings in the table
-  EXPECT_NE(Slurp(dir / "serial" / "timings.csv").find("case,worker,wall_time_s"), std::string::npos);
+  EXPECT_EQ(concord::testing::ReadText(dir / "serial" / "results.csv").find("wall"),
+            std::string::npos);  // no timings in the table
+  EXPECT_NE(concord::testing::ReadText(dir / "serial" / "timings.csv").find("case,worker,wall_time_s"),
+            std::string::npos);
 
   // Two shards in their own folders, merged.
   for (const char* shard : {"1/2", "2/2"}) {
@@ -133,7 +123,7 @@ metrics: [min_barrier, min_clearance, num_agents, qp]
                             .c_str()),
             0);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  const pid_t pid = std::stoi(Slurp(pid_file));
+  const pid_t pid = std::stoi(concord::testing::ReadText(pid_file));
   // Kill it once a few cases are written (and before it ends).
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   auto count = [&] {
@@ -151,7 +141,7 @@ metrics: [min_barrier, min_clearance, num_agents, qp]
   ASSERT_LT(before, 16) << "the sweep ended before it was killed; the test needs more cases";
   std::map<fs::path, std::string> written;
   for (const auto& e : fs::directory_iterator(out / "cases"))
-    if (e.path().extension() == ".json") written[e.path()] = Slurp(e.path());
+    if (e.path().extension() == ".json") written[e.path()] = concord::testing::ReadText(e.path());
 
   const auto resumed = RunConcord("sweep " + manifest.string() + " --out " + out.string() + " --json");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err << resumed.out;
@@ -160,13 +150,13 @@ metrics: [min_barrier, min_clearance, num_agents, qp]
   EXPECT_EQ(j["ran"], 16 - before);
   EXPECT_EQ(count(), 16);
   for (const auto& [path, text] : written)
-    EXPECT_EQ(Slurp(path), text) << path << " was run again";  // its timing would differ
+    EXPECT_EQ(concord::testing::ReadText(path), text) << path << " was run again";  // its timing would differ
   // The same table as a sweep that was never stopped.
   const auto fresh = RunConcord("sweep " + manifest.string() + " --out " + (dir / "fresh").string());
   ASSERT_EQ(fresh.exit_code, 0) << fresh.err;
   EXPECT_EQ(Table(out), Table(dir / "fresh"));
   // Nothing listed twice.
-  const nlohmann::json table = nlohmann::json::parse(Slurp(out / "results.json"));
+  const nlohmann::json table = nlohmann::json::parse(concord::testing::ReadText(out / "results.json"));
   ASSERT_EQ(table["rows"].size(), 16u);
   for (size_t i = 0; i < 16; ++i) EXPECT_EQ(table["rows"][i]["case"], i + 1);
 }
@@ -186,7 +176,7 @@ metrics: [num_agents, min_barrier]
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["table"]["present"], 8);
   EXPECT_TRUE(j["table"]["table_written"].get<bool>());
-  const nlohmann::json table = nlohmann::json::parse(Slurp(dir / "out" / "results.json"));
+  const nlohmann::json table = nlohmann::json::parse(concord::testing::ReadText(dir / "out" / "results.json"));
   ASSERT_EQ(table["rows"].size(), 8u);
   int failed = 0, completed = 0;
   for (const auto& row : table["rows"]) {
