@@ -25,13 +25,11 @@ namespace fs = std::filesystem;
 using testing::RunConcord;
 using testing::SourcePath;
 
+// This process's own folder: ctest runs the cases of this suite as parallel
+// processes, and a shared folder removed by one of them would vanish under
+// another's feet.
 fs::path Dir() {
-  static const fs::path d = [] {
-    const fs::path p = fs::path(CONCORD_BINARY_DIR) / "test-output" / "hardened_inputs";
-    fs::remove_all(p);
-    fs::create_directories(p);
-    return p;
-  }();
+  static const fs::path d = concord::testing::ScratchFolder("hardened_inputs", "cases");
   return d;
 }
 

@@ -13,8 +13,8 @@
 namespace concord::problems {
 
 struct ExportedCase {
-  std::string problem_file;  // relative to the export folder, e.g. problems/case_000012.json
-  std::string command;       // "concord simulate problems/case_000012.json --set … --out runs/case_000012"
+  std::string problem_file;  // relative to the export folder: problems/case_*.json (or .yaml)
+  std::string command;       // "concord simulate PROBLEM_FILE --set … --out runs/case_*"
 };
 
 // Writes the case's problem file under `dir`/`subfolder` and returns it with
