@@ -4,7 +4,13 @@ ch6_crowd.yaml next to this script (issue 6). Deterministic: Python's
 random.Random with fixed seeds. Run: /usr/bin/python3 generate_ch6_scenarios.py
 
 Every number that the thesis does not give is a CHOICE stated in the file's
-header. The build never runs this script; its output is committed."""
+header. The build never runs this script; its output is committed.
+
+The toolkit's own generators are C++ (problems/scene_generator.h, used by
+`concord sweep`): they draw from the same MT19937 stream with Python's
+seeding, and tests/problems/scene_generator_test.cc checks that they
+reproduce these four files from the same seeds. This script stays as the
+record of how the committed files were made."""
 import math
 import os
 import random
