@@ -187,7 +187,15 @@ if(CONCORD_BUILD_TESTS)
       add_dependencies(${tgt} concord concord-mpi)
       target_compile_definitions(${tgt} PRIVATE CONCORD_MPI_TOOL="$<TARGET_FILE:concord-mpi>"
                                  CONCORD_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-      gtest_discover_tests(${tgt} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+      # Under the sanitizers, Open MPI's own allocations kept until exit are
+      # suppressed by name (tests/distributed/lsan_open_mpi.supp); ours are not.
+      set(mpi_test_env "")
+      if(CONCORD_SANITIZE)
+        set(mpi_test_env
+            "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tests/distributed/lsan_open_mpi.supp")
+      endif()
+      gtest_discover_tests(${tgt} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
+                           PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE ENVIRONMENT "${mpi_test_env}")
     else()
       gtest_discover_tests(${tgt} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
     endif()

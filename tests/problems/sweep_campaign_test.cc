@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -69,6 +70,42 @@ TEST(SafetyCampaign, FiftyRandomScenesStaySafeInBothQpModes) {
   const fs::path committed = concord::testing::SourcePath("problems/data/sweeps/results/ch6_safety_campaign_small");
   EXPECT_EQ(concord::testing::ReadText(out / "results.csv"), concord::testing::ReadText(committed / "results.csv"));
   fs::remove_all(out);
+}
+
+// The committed 1000-scene table (problems/data/sweeps/results/
+// ch6_safety_campaign) against its manifest and the code: one row per case
+// with the manifest's seed and QP mode, every scene safe, and the smallest
+// scenes of each mode re-run here giving the very numbers in the table.
+TEST(SafetyCampaign, TheCommittedThousandSceneTableIsWhatTheCodeMakes) {
+  const SweepManifest m =
+      LoadSweepManifest(concord::testing::SourcePath("problems/data/sweeps/ch6_safety_campaign.yaml"));
+  ASSERT_EQ(CaseCount(m), 1000);
+  const nlohmann::json t = nlohmann::json::parse(concord::testing::ReadText(
+      concord::testing::SourcePath("problems/data/sweeps/results/ch6_safety_campaign/results.json")));
+  ASSERT_EQ(t["rows"].size(), 1000u);
+  std::map<std::string, int> rerun;
+  for (size_t i = 0; i < 1000; ++i) {
+    const auto& row = t["rows"][i];
+    const SweepCase c = CaseById(m, static_cast<long>(i + 1));
+    ASSERT_EQ(row["case"], c.id);
+    ASSERT_EQ(row["seed"], *c.seed);
+    EXPECT_EQ(row["qp"], *c.seed % 2 == 1 ? "distributed" : "centralized");
+    EXPECT_EQ(row["status"], "completed");
+    EXPECT_GE(row["min_barrier"].get<double>(), 0.0) << "case " << c.id;
+    EXPECT_GE(row["min_clearance"].get<double>(), 0.0) << "case " << c.id;
+    EXPECT_GE(row["num_agents"].get<int>(), 10);
+    EXPECT_LE(row["num_agents"].get<int>(), 500);
+    const std::string mode = row["qp"].get<std::string>();
+    if (row["num_agents"].get<int>() > 20 || rerun[mode] >= 3) continue;
+    ++rerun[mode];
+    const nlohmann::ordered_json record = RunSweepCase(m, c, "test");
+    const nlohmann::json& s = record["summary"];
+    for (const char* key : {"num_agents", "min_barrier", "min_clearance", "fallback_steps", "repaired_agent_steps",
+                            "arrived", "final_tracking_error", "max_speed_observed"})
+      EXPECT_EQ(s[key], row[key]) << "case " << c.id << ": " << key;
+  }
+  EXPECT_EQ(rerun["distributed"], 3);
+  EXPECT_EQ(rerun["centralized"], 3);
 }
 
 }  // namespace

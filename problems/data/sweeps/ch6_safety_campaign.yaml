@@ -9,14 +9,23 @@
 # QP per robot), even seeds centralized (one sparse QP per step), so both
 # modes see 500 scenes. The seeds 1 … 1000 were fixed here before any run.
 #
-# CHOICE: a horizon of 15 s — most robots arrive within tolerance (0.1 m)
-# by then, and 500 centralized scenes of up to 500 robots stay within about
-# an hour on two cores.
+# CHOICE: a horizon of 15 s — 87 % of the robots are within the goal
+# tolerance (0.1 m) by then — and the cost: the cases' run times add up to
+# 9010 s on the 2-core machine that made the table (with other jobs beside
+# it), nearly all of it the centralized scenes of a few hundred robots (the
+# largest, N = 421, took 204 s).
 #
-# Made the committed table (problems/data/sweeps/results/ch6_safety_campaign/):
+# Made the committed table (problems/data/sweeps/results/ch6_safety_campaign/)
+# on a 2-core machine. Any one command below makes the same table alone:
+#   concord sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign
+#   mpirun -np 2 concord-mpi sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign
+# It was made by two round-robin shards in one folder — which gave shard 2
+# every centralized scene (ids alternate with the QP mode), so shard 2 was
+# stopped with SIGINT after 20 cases — and then resumed on MPI, whose
+# dynamic hand-out spread the remaining centralized scenes over both ranks:
 #   concord sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign --shard 1/2 &
 #   concord sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign --shard 2/2
-#   concord sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign --merge campaign
+#   mpirun -np 2 concord-mpi sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign
 name: ch6_safety_campaign
 description: 1000 random Chapter 6 scenes, N from 10 to 500, both QP modes
 generator:
