@@ -5,6 +5,8 @@
 // every rank exits with the same status: 0 every case definite, 1 not (or a
 // run-time fault), 2 bad input.
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -45,7 +47,7 @@ int main(int argc, char** argv) {
     const concord::problems::SweepManifest manifest = concord::problems::LoadSweepManifest(manifest_path);
     concord::problems::InstallInterruptHandler();
     const concord::distributed::MpiSweepResult r =
-        concord::distributed::RunSweepOnRanks(manifest, out, !json && speaker);
+        concord::distributed::RunSweepOnRanks(manifest, out, !json && speaker && ::isatty(2) == 1);
     if (r.report.is_null()) return answer(r.exit_code, r.message, "");
     if (speaker) {
       if (json) {
