@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -170,11 +171,20 @@ void WriteCaseResult(const fs::path& out, long id, const nlohmann::ordered_json&
   io::WriteFileAtomically(CaseResultPath(out, id), record.dump(1) + "\n");
 }
 
+int ShardOf(long id, int count) {
+  if (count <= 1) return 1;
+  std::uint64_t z = static_cast<std::uint64_t>(id) + 0x9e3779b97f4a7c15ULL;  // SplitMix64
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return 1 + static_cast<int>(z % static_cast<std::uint64_t>(count));
+}
+
 std::vector<long> PendingCases(const SweepManifest& m, const fs::path& out, int shard_index, int shard_count) {
   std::vector<long> pending;
   const long n = CaseCount(m);
-  for (long id = shard_index; id <= n; id += shard_count)
-    if (!ReadCaseResult(m, out, CaseById(m, id))) pending.push_back(id);
+  for (long id = 1; id <= n; ++id)
+    if (ShardOf(id, shard_count) == shard_index && !ReadCaseResult(m, out, CaseById(m, id))) pending.push_back(id);
   return pending;
 }
 
@@ -215,7 +225,7 @@ SweepRunStats RunSweep(const SweepManifest& m, const fs::path& out, int shard_in
   const std::vector<long> pending = PendingCases(m, out, shard_index, shard_count);
   SweepRunStats stats;
   const long n = CaseCount(m);
-  stats.in_shard = n >= shard_index ? (n - shard_index) / shard_count + 1 : 0;
+  for (long id = 1; id <= n; ++id) stats.in_shard += ShardOf(id, shard_count) == shard_index ? 1 : 0;
   stats.already_done = stats.in_shard - static_cast<long>(pending.size());
   long counter = 0;
   stats.ran = RunPendingCases(

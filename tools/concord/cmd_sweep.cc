@@ -32,7 +32,8 @@ struct SweepArgs {
 
 // Whether every case of the shard has a definite answer in DIR.
 bool ShardDefinite(const problems::SweepManifest& m, const std::string& out, int index, int count) {
-  for (long id = index; id <= problems::CaseCount(m); id += count) {
+  for (long id = 1; id <= problems::CaseCount(m); ++id) {
+    if (problems::ShardOf(id, count) != index) continue;
     const auto record = problems::ReadCaseResult(m, out, problems::CaseById(m, id));
     if (!record || !(*record)["definite"].get<bool>()) return false;
   }
@@ -47,7 +48,8 @@ const bool kRegistered = RegisterCommand(
        auto args = std::make_shared<SweepArgs>();
        sub->add_option("MANIFEST", args->manifest, "sweep manifest (YAML, docs/sweep_format.md)")->required();
        sub->add_option("--out", args->out, "sweep folder (case results, results.csv/json, index.html)")->required();
-       sub->add_option("--shard", args->shard, "run shard i of n only (round-robin by case id), e.g. 2/8");
+       sub->add_option("--shard", args->shard,
+                       "run shard i of n only (a fixed pseudo-random split of the case ids), e.g. 2/8");
        sub->add_option("--merge", args->merge, "join these shard folders into --out, then write the table")
            ->expected(1, -1);
        sub->add_flag("--export-cases", args->export_cases,

@@ -19,9 +19,10 @@
 # on a 2-core machine. Any one command below makes the same table alone:
 #   concord sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign
 #   mpirun -np 2 concord-mpi sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign
-# It was made by two round-robin shards in one folder — which gave shard 2
-# every centralized scene (ids alternate with the QP mode), so shard 2 was
-# stopped with SIGINT after 20 cases — and then resumed on MPI, whose
+# It was made in three steps: two shards in one folder — split round-robin
+# then, which gave shard 2 every centralized scene (ids alternate with the
+# QP mode; shards are now split pseudo-randomly for that reason) — shard 2
+# stopped with SIGINT after 20 cases, and the rest resumed on MPI, whose
 # dynamic hand-out spread the remaining centralized scenes over both ranks:
 #   concord sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign --shard 1/2 &
 #   concord sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign --shard 2/2

@@ -46,8 +46,13 @@ nlohmann::ordered_json RunSweepCase(const SweepManifest& manifest, const SweepCa
 // Writes a result record atomically (a temporary file, then rename).
 void WriteCaseResult(const std::filesystem::path& out, long id, const nlohmann::ordered_json& record);
 
-// The ids of shard `index` of `count` (round-robin: id ≡ index mod count,
-// 1-based) whose result is not yet in DIR, in order.
+// The shard (1 … count) that case `id` belongs to: a fixed pseudo-random
+// function of the id (SplitMix64), so that a cost that varies periodically
+// with the id (a grid's fastest axis, a QP mode alternating with the seed)
+// is spread evenly over the shards, and every machine agrees on it.
+int ShardOf(long id, int count);
+
+// The ids of shard `index` of `count` whose result is not yet in DIR, in order.
 std::vector<long> PendingCases(const SweepManifest& manifest, const std::filesystem::path& out, int shard_index = 1,
                                int shard_count = 1);
 
