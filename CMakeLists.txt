@@ -192,7 +192,7 @@ if(CONCORD_BUILD_TESTS)
       set(mpi_test_env "")
       if(CONCORD_SANITIZE)
         set(mpi_test_env
-            "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tests/distributed/lsan_open_mpi.supp")
+            "LSAN_OPTIONS=fast_unwind_on_malloc=0:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tests/distributed/lsan_open_mpi.supp")
       endif()
       gtest_discover_tests(${tgt} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
                            PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE ENVIRONMENT "${mpi_test_env}")
