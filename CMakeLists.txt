@@ -50,6 +50,13 @@ set(CONCORD_SANITIZER_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
 if(CONCORD_SANITIZE)
   add_compile_options(${CONCORD_SANITIZER_FLAGS})
   add_link_options(-fsanitize=address,undefined)
+  # GCC 12 with -fsanitize=address at -O2 warns that std::regex's internal
+  # std::function "may be used uninitialized" (a false positive of the
+  # instrumented code; tests/repository/chapter_files_test.cc stopped the
+  # RelWithDebInfo sanitizer build on it). The Release build keeps the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 # The fuzz build: everything instrumented for libFuzzer's coverage, under ASan + UBSan.
 if(CONCORD_BUILD_FUZZ)
