@@ -204,7 +204,9 @@ if(CONCORD_BUILD_TESTS)
       gtest_discover_tests(${tgt} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
                            PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE ENVIRONMENT "${mpi_test_env}")
     else()
-      gtest_discover_tests(${tgt} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      # A GTEST_SKIP shows as "Skipped" in ctest's summary, not as a pass.
+      gtest_discover_tests(${tgt} TEST_PREFIX "${dir}." DISCOVERY_TIMEOUT 60
+                           PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
     endif()
   endforeach()
 
