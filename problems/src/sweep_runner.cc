@@ -208,8 +208,8 @@ long RunPendingCases(const SweepManifest& m, const fs::path& out, const std::vec
     if (progress) {
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double done = static_cast<double>(index + 1) / static_cast<double>(pending.size());
-      const double eta = elapsed / static_cast<double>(ran) * static_cast<double>(pending.size() - index - 1) /
-                         std::max(1.0, static_cast<double>(index + 1) / static_cast<double>(ran));
+      // index + 1 cases of the pending list are taken, by every worker together.
+      const double eta = elapsed / static_cast<double>(index + 1) * static_cast<double>(pending.size() - index - 1);
       progress->Update(done, "case " + std::to_string(c.id) + " " + record["status"].get<std::string>() + ", " +
                                  std::to_string(index + 1) + "/" + std::to_string(pending.size()) + ", ETA " +
                                  Duration(eta));
