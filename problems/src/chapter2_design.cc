@@ -37,6 +37,7 @@
 #include "concord/design/theorem_2_1_search.h"
 #include "concord/design/theorem_2_1_tradeoff.h"
 #include "concord/gains/gains_file.h"
+#include "concord/io/output_folder.h"
 #include "concord/models/status.h"
 #include "concord/problems/command_line_contract.h"
 #include "concord/problems/input_error.h"
@@ -316,10 +317,7 @@ DesignOutcome DesignIsmc(const DesignRequest& request) {
   // every point into the folder FILE names, beside (2.19).
   std::string lmi_path = request.export_sdpa_path;
   if (tradeoff && !lmi_path.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(lmi_path, ec);
-    if (ec || !std::filesystem::is_directory(lmi_path))
-      throw std::runtime_error("cannot create the export folder '" + lmi_path + "'");
+    io::CreateOutputFolder(lmi_path, "export folder");
     lmi_path = (std::filesystem::path(lmi_path) / "lmi_2_19.dat-s").string();
   }
   if (!lmi_path.empty()) {

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "concord/io/atomic_file.h"
+#include "concord/io/output_folder.h"
 #include "concord/problems/inspect.h"
 #include "concord/problems/interrupt.h"
 #include "concord/problems/problem_loader.h"
@@ -129,10 +130,7 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
   ReproduceResult result;
   const fs::path problems_dir = options.problems_dir.empty() ? DefaultProblemsDir() : options.problems_dir;
   const std::vector<fs::path> files = ScenarioFiles(problems_dir);
-  std::error_code ec;
-  fs::create_directories(options.out_dir, ec);
-  if (ec || !fs::is_directory(options.out_dir))
-    throw std::runtime_error("cannot create output folder '" + options.out_dir.string() + "'");
+  io::CreateOutputFolder(options.out_dir, "output folder");
 
   nlohmann::json scenarios = nlohmann::json::array();
   std::ostringstream overview, body;
@@ -183,7 +181,7 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
     ++result.loaded;
     const nlohmann::json facts = InspectProblem(problem);
     const fs::path scenario_dir = options.out_dir / problem.name;
-    fs::create_directories(scenario_dir, ec);
+    io::CreateOutputFolder(scenario_dir, "scenario folder");
     sj["name"] = problem.name;
     sj["status"] = "loaded";
     sj["chapter"] = problem.chapter;
@@ -231,7 +229,7 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
         req.problem = &problem;
         req.gains_path = gains_file;
         req.out_dir = scenario_dir / "simulation";
-        fs::create_directories(req.out_dir);
+        io::CreateOutputFolder(req.out_dir, "results folder");
         ProgressReporter silent(false);
         req.progress = options.progress ? options.progress : &silent;
         req.json = true;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "concord/io/atomic_file.h"
+#include "concord/io/output_folder.h"
 
 namespace concord::problems {
 
@@ -141,10 +142,7 @@ std::string JsonToHtmlTable(const nlohmann::json& object) {
 
 ResultsWriter::ResultsWriter(std::filesystem::path dir, std::string title)
     : dir_(std::move(dir)), title_(std::move(title)) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir_, ec);
-  if (ec || !std::filesystem::is_directory(dir_))
-    throw std::runtime_error("cannot create results folder '" + dir_.string() + "': " + ec.message());
+  io::CreateOutputFolder(dir_, "results folder");
   if (title_.empty()) title_ = dir_.filename().string();
 }
 

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "concord/io/atomic_file.h"
+#include "concord/io/output_folder.h"
 
 namespace concord::problems {
 namespace {
@@ -26,8 +27,7 @@ ExportedCase ExportCase(const SweepManifest& m, const SweepCase& c, const std::f
   char stem[32];
   std::snprintf(stem, sizeof stem, "case_%06ld", c.id);
   const std::string extension = source.generator.empty() ? source.file.extension().string() : ".json";
-  std::error_code ec;
-  std::filesystem::create_directories(dir / subfolder, ec);
+  io::CreateOutputFolder(dir / subfolder, "export folder");
   ExportedCase e;
   e.problem_file = subfolder + "/" + stem + extension;
   io::WriteFileAtomically(dir / e.problem_file, p.text);
@@ -48,8 +48,7 @@ long ExportSweepCases(const SweepManifest& m, const std::filesystem::path& dir, 
     commands << e.command << " --json > runs/" << stem << ".json\n";
   }
   io::WriteFileAtomically(dir / "commands.txt", commands.str());
-  std::error_code ec;
-  std::filesystem::create_directories(dir / "runs", ec);
+  io::CreateOutputFolder(dir / "runs", "export folder");
   return n;
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "concord/io/atomic_file.h"
+#include "concord/io/output_folder.h"
 #include "concord/problems/input_error.h"
 #include "concord/problems/problem_loader.h"
 #include "concord/problems/progress_reporter.h"
@@ -89,10 +90,7 @@ nlohmann::json SummaryValue(const nlohmann::json& summary, const std::string& pa
 }
 
 void PrepareSweepFolder(const SweepManifest& m, const fs::path& out) {
-  std::error_code ec;
-  fs::create_directories(out / "cases", ec);
-  if (ec || !fs::is_directory(out / "cases"))
-    throw std::runtime_error("cannot create the sweep folder '" + (out / "cases").string() + "': " + ec.message());
+  io::CreateOutputFolder(out / "cases", "sweep folder");
   const ordered expected = {
       {"schema", kSchema}, {"version", kVersion}, {"cases", CaseCount(m)}, {"definition", m.definition}};
   const fs::path file = out / "sweep.json";

@@ -18,6 +18,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -61,30 +62,80 @@ std::string Quote(const std::string& s) { return "'" + s + "'"; }
   return NoTemporaryFiles(dir);
 }
 
-// The command that runs the tool where `dir`'s permissions bind: as it is,
-// or, for root (whom permissions do not bind), as nobody through setpriv.
-std::string AsUnprivileged() {
-  if (::geteuid() != 0) return "";
-  const std::string prefix = "setpriv --reuid=65534 --regid=65534 --clear-groups -- ";
-  const auto probe = RunCommand(prefix + "test -x " + Quote(CONCORD_TOOL) + " -a -r " +
-                                Quote(SourcePath("problems/data/thesis_ch6.yaml")));
-  return probe.exit_code == 0 ? prefix : "unavailable";
-}
+// Where a folder's permissions bind the tool. For a user other than root,
+// anywhere: the tool runs as it is. Root is not bound by permissions, so the
+// tool runs as nobody through setpriv; nobody may not be able to traverse
+// the path of the clone (a `mktemp -d` folder is 0700), so the tool, its
+// build-tree libraries and the problem file are copied into a fresh folder
+// in the system's temporary directory that every user can traverse, and the
+// tool finds its libraries there by LD_LIBRARY_PATH (its RUNPATH comes after).
+class Unprivileged {
+ public:
+  Unprivileged(const fs::path& scratch, const fs::path& problem) {
+    if (::geteuid() != 0) {
+      tool_ = CONCORD_TOOL;
+      problem_ = problem;
+      outputs_ = scratch;
+      return;
+    }
+    std::string pattern = (fs::temp_directory_path() / "concord-output-faults.XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed for " + pattern);
+    staging_ = pattern;
+    const fs::perms traversable = fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                                  fs::perms::others_read | fs::perms::others_exec;
+    fs::permissions(staging_, traversable);
+    const fs::path tool(CONCORD_TOOL);
+    for (const auto& e : fs::directory_iterator(tool.parent_path()))
+      if (e.path().filename().string().rfind("libconcord_", 0) == 0)
+        fs::copy_file(e.path(), staging_ / e.path().filename());
+    tool_ = staging_ / tool.filename();
+    fs::copy_file(tool, tool_);
+    problem_ = staging_ / problem.filename();
+    fs::copy_file(problem, problem_);
+    outputs_ = staging_ / "outputs";
+    fs::create_directory(outputs_);
+    fs::permissions(outputs_, traversable);
+    prefix_ =
+        "setpriv --reuid=65534 --regid=65534 --clear-groups -- env LD_LIBRARY_PATH=" + Quote(staging_.string()) + " ";
+  }
+  ~Unprivileged() {
+    std::error_code ignored;
+    if (!staging_.empty()) fs::remove_all(staging_, ignored);
+  }
+  Unprivileged(const Unprivileged&) = delete;
+  Unprivileged& operator=(const Unprivileged&) = delete;
+
+  // The command line that runs the tool with `args` where permissions bind.
+  std::string Command(const std::string& args) const { return prefix_ + Quote(tool_.string()) + " " + args; }
+  const fs::path& Problem() const { return problem_; }
+  // A folder, writable by whoever runs the tool, to make output folders in.
+  const fs::path& Outputs() const { return outputs_; }
+
+ private:
+  fs::path staging_;
+  fs::path tool_;
+  fs::path problem_;
+  fs::path outputs_;
+  std::string prefix_;
+};
 
 TEST(OutputFaults, ReadOnlyFolderIsExitOneAndLeavesNothing) {
-  const std::string prefix = AsUnprivileged();
-  if (prefix == "unavailable") GTEST_SKIP() << "root without setpriv access for nobody: permissions cannot bind";
-  const fs::path d = Scratch("read_only");
-  const fs::path ro = d / "ro";
+  const Unprivileged as(Scratch("read_only"), SourcePath("problems/data/thesis_ch6.yaml"));
+  // The runner can do what the test needs: read its problem and list its outputs.
+  const auto probe = RunCommand(as.Command("inspect " + Quote(as.Problem().string()) + " --json"));
+  ASSERT_EQ(probe.exit_code, 0) << probe.err;
+  const fs::path ro = as.Outputs() / "ro";
   fs::create_directories(ro);
   fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
                           fs::perms::others_read | fs::perms::others_exec);
-  const std::string problem = Quote(SourcePath("problems/data/thesis_ch6.yaml"));
-  const auto sim = RunCommand(prefix + Quote(CONCORD_TOOL) + " simulate " + problem +
-                              " --set time.horizon_s=0.2 --json --out " + Quote(ro.string()));
+  const std::string problem = Quote(as.Problem().string());
+  const auto sim = RunCommand(
+      as.Command("simulate " + problem + " --set time.horizon_s=0.2 --json --out " + Quote((ro / "run").string())));
   EXPECT_TRUE(testing::IsRunTimeFaultAnswer(sim, "Permission denied"));
-  const auto design = RunCommand(prefix + Quote(CONCORD_TOOL) + " design " + problem + " --json -o " +
-                                 Quote((ro / "gains.json").string()));
+  const auto in_place =
+      RunCommand(as.Command("simulate " + problem + " --set time.horizon_s=0.2 --json --out " + Quote(ro.string())));
+  EXPECT_TRUE(testing::IsRunTimeFaultAnswer(in_place, "Permission denied"));
+  const auto design = RunCommand(as.Command("design " + problem + " --json -o " + Quote((ro / "gains.json").string())));
   EXPECT_TRUE(testing::IsRunTimeFaultAnswer(design, "Permission denied"));
   EXPECT_TRUE(fs::is_empty(ro)) << "a read-only folder got a file";
   fs::permissions(ro, fs::perms::owner_all);

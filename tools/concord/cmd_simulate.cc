@@ -10,6 +10,7 @@
 
 #include "command.h"
 #include "concord/io/input_error.h"
+#include "concord/io/output_folder.h"
 #include "concord/problems/interrupt.h"
 #include "concord/problems/problem_loader.h"
 #include "concord/problems/progress_reporter.h"
@@ -53,10 +54,7 @@ const bool kRegistered = RegisterCommand(
          }
          if (!args->gains.empty() && !std::ifstream(args->gains))  // before the results folder is made
            throw io::InputError::At(args->gains, "cannot read the gains file '" + args->gains + "'");
-         std::error_code ec;
-         std::filesystem::create_directories(args->out, ec);
-         if (ec || !std::filesystem::is_directory(args->out))
-           throw std::runtime_error("cannot create the results folder '" + args->out + "'");
+         io::CreateOutputFolder(args->out, "results folder");
          problems::ProgressReporter progress = problems::ProgressReporter::Automatic(common.json);
          problems::SimulateRequest request;
          request.problem = &problem;
