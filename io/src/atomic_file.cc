@@ -13,38 +13,33 @@ namespace concord::io {
 namespace {
 
 [[noreturn]] void Fail(const std::filesystem::path& path, const std::string& step, int error) {
-  throw std::runtime_error("cannot write '" + path.string() + "' (" + step + "): " + std::strerror(error));
+  FailWrite(path, step, std::strerror(error));
 }
 
-}  // namespace
-
-void WriteFileAtomically(const std::filesystem::path& path, std::string_view text) {
-  // Beside the target (same folder, so the rename is atomic), hidden, unique per process and call.
+// Beside the target (same folder, so the rename is atomic), hidden, unique per process and call.
+std::filesystem::path TemporaryPath(const std::filesystem::path& path) {
   static std::atomic<unsigned> counter{0};
   const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
   std::string name = ".";
   name.append(path.filename().string()).append(".tmp.").append(std::to_string(::getpid()));
   name.append(".").append(std::to_string(counter++));
-  const std::filesystem::path tmp = dir / name;
+  return dir / name;
+}
+
+int CreateExclusive(const std::filesystem::path& tmp, const std::filesystem::path& path) {
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) Fail(path, "create", errno);
-  auto abandon = [&](const char* step, int error) {
+  return fd;
+}
+
+// Flushes and closes `fd` (open on `tmp`), then renames `tmp` over `path`.
+void FlushAndRename(int fd, const std::filesystem::path& tmp, const std::filesystem::path& path) {
+  if (::fsync(fd) != 0 && errno != EINVAL) {
+    const int error = errno;
     ::close(fd);
     ::unlink(tmp.c_str());
-    Fail(path, step, error);
-  };
-  const char* p = text.data();
-  std::size_t left = text.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      abandon("write", errno);
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
+    Fail(path, "flush", error);
   }
-  if (::fsync(fd) != 0 && errno != EINVAL) abandon("flush", errno);
   if (::close(fd) != 0) {
     const int error = errno;
     ::unlink(tmp.c_str());
@@ -55,6 +50,48 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view tex
     ::unlink(tmp.c_str());
     Fail(path, "rename", error);
   }
+}
+
+}  // namespace
+
+void FailWrite(const std::filesystem::path& path, const std::string& step, const std::string& reason) {
+  throw std::runtime_error("cannot write '" + path.string() + "' (" + step + "): " + reason);
+}
+
+void WriteFileAtomically(const std::filesystem::path& path, std::string_view text) {
+  const std::filesystem::path tmp = TemporaryPath(path);
+  const int fd = CreateExclusive(tmp, path);
+  const char* p = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      Fail(path, "write", error);
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  FlushAndRename(fd, tmp, path);
+}
+
+std::filesystem::path CreateTemporaryBeside(const std::filesystem::path& path) {
+  const std::filesystem::path tmp = TemporaryPath(path);
+  ::close(CreateExclusive(tmp, path));
+  return tmp;
+}
+
+void CommitTemporary(const std::filesystem::path& tmp, const std::filesystem::path& path) {
+  const int fd = ::open(tmp.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    const int error = errno;
+    ::unlink(tmp.c_str());
+    Fail(path, "flush", error);
+  }
+  FlushAndRename(fd, tmp, path);
 }
 
 }  // namespace concord::io
