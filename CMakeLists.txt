@@ -27,6 +27,7 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # MAT files: `design -o X.mat`, `simulate --format mat`
 find_package(NLopt REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(ConcordSuiteSparse REQUIRED)
@@ -91,13 +92,16 @@ endfunction()
 # input limits, the one input error (with its field), bounded reading, and
 # atomic writing (temporary file, then rename). The standard library only.
 concord_module(io)
+# MAT files (MAT v5, compressed) for MATLAB, Octave and scipy: the one
+# wrapper of matio, written atomically like every output (io/atomic_file.h).
+concord_module(mat PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS concord::io PkgConfig::MATIO)
 concord_module(models PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS Boost::headers)
 # The gains contract (typed gains, certificates re-checked with Eigen, the
 # one gains-file reader): shared by design (which writes) and online (which
 # reads), with no optimisation library and no YAML.
 concord_module(gains PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS concord::io nlohmann_json::nlohmann_json)
 concord_module(design PUBLIC_DEPS concord::models concord::gains concord::io Eigen3::Eigen
-               PRIVATE_DEPS PkgConfig::IPOPT NLopt::nlopt Ceres::ceres)
+               PRIVATE_DEPS concord::mat PkgConfig::IPOPT NLopt::nlopt Ceres::ceres)
 target_compile_definitions(concord_design PRIVATE CONCORD_VERSION="${PROJECT_VERSION}")
 concord_module(online PUBLIC_DEPS concord::models concord::gains Eigen3::Eigen
                PRIVATE_DEPS SuiteSparse::CHOLMOD SuiteSparse::LDL SuiteSparse::AMD)
@@ -105,7 +109,7 @@ concord_module(online PUBLIC_DEPS concord::models concord::gains Eigen3::Eigen
 # need not go through the PLT: nothing interposes them.
 target_compile_options(concord_online PRIVATE -fno-semantic-interposition)
 concord_module(problems PUBLIC_DEPS concord::io concord::models concord::design concord::online nlohmann_json::nlohmann_json
-               PRIVATE_DEPS concord_yaml_cpp Boost::headers)
+               PRIVATE_DEPS concord::mat concord_yaml_cpp Boost::headers)
 target_compile_definitions(concord_problems PRIVATE CONCORD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # ---- the command-line tool -----------------------------------------------
@@ -288,7 +292,7 @@ endif()
 
 # ---- install and package -------------------------------------------------
 include(CMakePackageConfigHelpers)
-install(TARGETS concord_io concord_models concord_gains concord_design concord_online concord_problems
+install(TARGETS concord_io concord_mat concord_models concord_gains concord_design concord_online concord_problems
         EXPORT concordTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -298,7 +302,7 @@ if(TARGET concord-mpi)
   install(TARGETS concord_distributed LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(TARGETS concord-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
-foreach(m io models gains design online problems)
+foreach(m io mat models gains design online problems)
   install(DIRECTORY ${m}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/problems/data)
