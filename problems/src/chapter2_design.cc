@@ -44,6 +44,7 @@
 #include "concord/problems/scenario.h"
 #include "concord/problems/scenario_registry.h"
 #include "concord/problems/scenario_runner.h"
+#include "internal/gains_output.h"
 
 namespace concord::problems {
 namespace {
@@ -478,7 +479,7 @@ DesignOutcome DesignIsmc(const DesignRequest& request) {
   if (have_gains) {
     out.gains = nlohmann::json::parse(gains::FormatGains(*g));
     if (!request.gains_path.empty()) {
-      design::WriteGainsFile(request.gains_path, *g);
+      internal::WriteDesignedGains(request.gains_path, *g, p.graph);
       out.text += "gains written to " + request.gains_path + "\n";
     }
   }

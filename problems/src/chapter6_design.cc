@@ -25,6 +25,7 @@
 #include "concord/problems/command_line_contract.h"
 #include "concord/problems/input_error.h"
 #include "concord/problems/scenario_registry.h"
+#include "internal/gains_output.h"
 
 namespace concord::problems {
 namespace {
@@ -119,7 +120,7 @@ DesignOutcome DesignLqrZbfQp(const DesignRequest& request) {
     if (check.passed) {
       out.gains = nlohmann::json::parse(gains::FormatGains(g));
       if (!request.gains_path.empty()) {
-        design::WriteGainsFile(request.gains_path, g);
+        internal::WriteDesignedGains(request.gains_path, g, p.graph);
         out.text += "gains written to " + request.gains_path + "\n";
       }
     } else {

@@ -1,6 +1,7 @@
-// concord design PROBLEM.yaml [-o GAINS.json] [--export-sdpa FILE] [--json] [--set …]:
+// concord design PROBLEM.yaml [-o GAINS.json|GAINS.mat] [--export-sdpa FILE] [--json] [--set …]:
 // offline synthesis for the problem's controller kind, dispatched to the
 // designer that chapter code registered (problems/scenario_registry.h).
+// -o writes the gains file: JSON, or a MAT file when the name ends in .mat.
 
 #include <iostream>
 #include <memory>
@@ -24,7 +25,9 @@ const bool kRegistered = RegisterCommand(
        AddCommonOptions(sub, common);
        auto args = std::make_shared<DesignArgs>();
        sub->add_option("PROBLEM", args->file, "problem file (YAML or JSON)")->required();
-       sub->add_option("-o,--output", args->gains, "write the gains file (JSON, with its certificate) here");
+       sub->add_option(
+           "-o,--output", args->gains,
+           "write the gains file (JSON, with its certificate) here; a name ending in .mat writes a MAT file");
        sub->add_option("--export-sdpa", args->export_sdpa,
                        "write the SDP the design solved in SDPA sparse format (designers without an SDP refuse it)");
        return std::function<int()>([args, &common]() -> int {
