@@ -2,11 +2,12 @@
 
 namespace concord::problems {
 
-FolderRecorder::FolderRecorder(const std::filesystem::path& dir, const std::string& title, bool figures)
-    : writer_(dir, title), figures_(figures) {}
+FolderRecorder::FolderRecorder(const std::filesystem::path& dir, const std::string& title, bool figures,
+                               SeriesFormat series_format)
+    : writer_(dir, title, series_format), figures_(figures) {}
 
 void FolderRecorder::Csv(const std::string& name, const TimeSeriesTable& table, int every) {
-  writer_.WriteCsv(name, table, every);
+  writer_.WriteSeries(name, table, every);
 }
 
 void FolderRecorder::Figure(const std::string& name, const std::vector<PlotSeries>& series, const PlotOptions& options,

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "concord/io/atomic_file.h"
+#include "concord/mat/mat_file.h"
 
 namespace concord::problems {
 
@@ -139,8 +140,21 @@ std::string JsonToHtmlTable(const nlohmann::json& object) {
   return s.str();
 }
 
-ResultsWriter::ResultsWriter(std::filesystem::path dir, std::string title)
-    : dir_(std::move(dir)), title_(std::move(title)) {
+const char* SeriesFormatName(SeriesFormat f) { return f == SeriesFormat::kMat ? "mat" : "csv"; }
+
+bool ParseSeriesFormat(const std::string& word, SeriesFormat* format) {
+  if (word == "csv") {
+    *format = SeriesFormat::kCsv;
+  } else if (word == "mat") {
+    *format = SeriesFormat::kMat;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+ResultsWriter::ResultsWriter(std::filesystem::path dir, std::string title, SeriesFormat series_format)
+    : dir_(std::move(dir)), title_(std::move(title)), series_format_(series_format) {
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (ec || !std::filesystem::is_directory(dir_))
@@ -157,7 +171,37 @@ void ResultsWriter::WriteCsv(const std::string& name, const TimeSeriesTable& tab
     s << "\n";
   }
   WriteText(dir_ / (name + ".csv"), s.str());
-  csv_files_.push_back(name + ".csv");
+  series_files_.push_back(name + ".csv");
+}
+
+void ResultsWriter::WriteMat(const std::string& name, const TimeSeriesTable& table, int every) {
+  if (!mat::IsMatName(name) || name == "t" || name == "columns")
+    throw std::invalid_argument("ResultsWriter::WriteMat: series name '" + name +
+                                "' is no MATLAB identifier or is t or columns");
+  if (table.columns.empty()) throw std::invalid_argument("ResultsWriter::WriteMat: '" + name + "' has no columns");
+  const TimeSeriesTable rows = table.Thinned(every);
+  const Eigen::Index k = static_cast<Eigen::Index>(rows.rows.size());
+  const Eigen::Index c = static_cast<Eigen::Index>(rows.columns.size()) - 1;
+  Eigen::MatrixXd t(k, 1), values(k, c);
+  for (Eigen::Index r = 0; r < k; ++r) {
+    const std::vector<double>& row = rows.rows[static_cast<size_t>(r)];
+    t(r, 0) = row[0];
+    for (Eigen::Index j = 0; j < c; ++j) values(r, j) = row[static_cast<size_t>(j) + 1];
+  }
+  mat::MatFileWriter out(dir_ / (name + ".mat"));  // complete or absent, as every file here
+  out.WriteMatrix("t", t);
+  out.WriteMatrix(name, values);
+  out.Write("columns", mat::MatValue::Strings({rows.columns.begin() + 1, rows.columns.end()}));
+  out.Commit();
+  series_files_.push_back(name + ".mat");
+}
+
+void ResultsWriter::WriteSeries(const std::string& name, const TimeSeriesTable& table, int every) {
+  if (series_format_ == SeriesFormat::kMat) {
+    WriteMat(name, table, every);
+  } else {
+    WriteCsv(name, table, every);
+  }
 }
 
 void ResultsWriter::WriteFigure(const std::string& name, const std::vector<PlotSeries>& series,
@@ -174,7 +218,7 @@ void ResultsWriter::WriteSummary(const nlohmann::json& summary) {
 
 void ResultsWriter::Finish(nlohmann::json& summary, const std::string& notes_text, std::vector<std::string>* files) {
   nlohmann::json listed = nlohmann::json::array();
-  for (const std::string& f : csv_files_) listed.push_back(f);
+  for (const std::string& f : series_files_) listed.push_back(f);
   listed.push_back("summary.json");
   for (const std::string& f : figures_) listed.push_back(f);
   listed.push_back("index.html");
@@ -202,9 +246,10 @@ void ResultsWriter::WriteIndex(const std::string& notes_html) {
       s << "<figure><img src=\"" << HtmlEscape(figures_[i]) << "\" alt=\"" << HtmlEscape(captions_[i])
         << "\"><figcaption>" << HtmlEscape(captions_[i]) << "</figcaption></figure>\n";
   }
-  if (!csv_files_.empty()) {
+  if (!series_files_.empty()) {
     s << "<h2>Time series</h2>\n<ul>\n";
-    for (const auto& f : csv_files_) s << "<li><a href=\"" << HtmlEscape(f) << "\">" << HtmlEscape(f) << "</a></li>\n";
+    for (const auto& f : series_files_)
+      s << "<li><a href=\"" << HtmlEscape(f) << "\">" << HtmlEscape(f) << "</a></li>\n";
     s << "</ul>\n";
   }
   s << "</body></html>\n";

@@ -231,7 +231,7 @@ bool RegisterScenario(ScenarioKind kind) {
   Kinds()[name] = std::move(kind);
   const ScenarioKind* k = &Kinds()[name];
   RegisterSimulator(name, [k](const SimulateRequest& r) {
-    FolderRecorder recorder(r.out_dir, Title(*r.problem), r.problem->output.at("figures").get<bool>());
+    FolderRecorder recorder(r.out_dir, Title(*r.problem), r.problem->output.at("figures").get<bool>(), r.series_format);
     ScenarioRequest req;
     req.problem = r.problem;
     req.gains_path = r.gains_path;

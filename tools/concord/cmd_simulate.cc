@@ -1,7 +1,9 @@
-// concord simulate PROBLEM.yaml [--gains GAINS.json] --out DIR [--json] [--set …]:
+// concord simulate PROBLEM.yaml [--gains GAINS.json] --out DIR [--format csv|mat] [--json] [--set …]:
 // runs the online controllers on the problem, dispatched to the simulator
 // that chapter code registered (problems/scenario_registry.h). Without
-// --gains the simulator runs the design first, in process.
+// --gains the simulator runs the design first, in process. --format picks
+// how the results folder holds the time series: CSV files (the default) or
+// MAT files (docs/results_format.md).
 
 #include <filesystem>
 #include <fstream>
@@ -22,6 +24,7 @@ struct SimulateArgs {
   std::string file;
   std::string gains;
   std::string out;
+  std::string format = "csv";
 };
 
 const bool kRegistered = RegisterCommand(
@@ -32,8 +35,13 @@ const bool kRegistered = RegisterCommand(
        sub->add_option("PROBLEM", args->file, "problem file (YAML or JSON)")->required();
        sub->add_option("--gains", args->gains, "gains file from `concord design -o` (default: design in process)");
        sub->add_option("--out", args->out, "results folder (CSV, summary.json, SVG figures, index.html)")->required();
+       sub->add_option("--format", args->format,
+                       "time series as csv (default) or mat (MAT v5 files: t, the series, its column names)");
        return std::function<int()>([args, &common]() -> int {
          common.input = args->file;
+         problems::SeriesFormat series_format = problems::SeriesFormat::kCsv;
+         if (!problems::ParseSeriesFormat(args->format, &series_format))
+           throw io::InputError("--format", "must be one of csv, mat", "'" + args->format + "'");
          problems::InstallInterruptHandler();  // SIGINT: a consistent folder whose summary says interrupted
          const problems::Problem problem = problems::LoadProblemFile(args->file, common.sets);
          const problems::Simulator* simulator = problems::FindSimulator(problem.controller_kind);
@@ -62,6 +70,7 @@ const bool kRegistered = RegisterCommand(
          request.problem = &problem;
          request.gains_path = args->gains;
          request.out_dir = args->out;
+         request.series_format = series_format;
          request.json = common.json;
          request.progress = &progress;
          const problems::SimulateOutcome outcome = (*simulator)(request);

@@ -20,7 +20,8 @@ class Recorder {
   virtual ~Recorder() = default;
   // Whether figures are wanted (output.figures); Figure() may be skipped otherwise.
   virtual bool figures() const = 0;
-  // A time series; `every` keeps every k-th row (the last one always).
+  // A time series (named for its file, e.g. "states"); `every` keeps every
+  // k-th row (the last one always).
   virtual void Csv(const std::string& name, const TimeSeriesTable& table, int every = 1) = 0;
   virtual void Figure(const std::string& name, const std::vector<PlotSeries>& series, const PlotOptions& options,
                       const std::string& caption) = 0;
@@ -30,10 +31,11 @@ class Recorder {
   virtual std::vector<std::string> files() const = 0;
 };
 
-// A results folder (created when absent).
+// A results folder (created when absent); its time series as CSV or MAT files.
 class FolderRecorder final : public Recorder {
  public:
-  FolderRecorder(const std::filesystem::path& dir, const std::string& title, bool figures);
+  FolderRecorder(const std::filesystem::path& dir, const std::string& title, bool figures,
+                 SeriesFormat series_format = SeriesFormat::kCsv);
   bool figures() const override { return figures_; }
   void Csv(const std::string& name, const TimeSeriesTable& table, int every) override;
   void Figure(const std::string& name, const std::vector<PlotSeries>& series, const PlotOptions& options,

@@ -1,7 +1,7 @@
 #pragma once
-// A results folder: CSV time series (header row, time column first),
-// summary.json, SVG figures (svg_plot.h) and an index.html that shows the
-// figures and the summary table. Viewable offline.
+// A results folder: time series as CSV (header row, time column first) or
+// as MAT files (SeriesFormat), summary.json, SVG figures (svg_plot.h) and an
+// index.html that shows the figures and the summary table. Viewable offline.
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -28,38 +28,58 @@ struct TimeSeriesTable {
   TimeSeriesTable Thinned(int every) const;
 };
 
+// How a results folder holds its time series (`concord simulate --format`).
+enum class SeriesFormat {
+  kCsv,  // DIR/<name>.csv (the default)
+  kMat,  // DIR/<name>.mat: MAT v5, compressed (WriteMat)
+};
+const char* SeriesFormatName(SeriesFormat f);  // "csv" | "mat"
+// "csv" | "mat" → *format; false for anything else.
+bool ParseSeriesFormat(const std::string& word, SeriesFormat* format);
+
 class ResultsWriter {
  public:
   // Creates `dir` (and parents). Throws std::runtime_error on failure.
-  explicit ResultsWriter(std::filesystem::path dir, std::string title = "");
+  explicit ResultsWriter(std::filesystem::path dir, std::string title = "",
+                         SeriesFormat series_format = SeriesFormat::kCsv);
 
   const std::filesystem::path& dir() const { return dir_; }
 
   // DIR/<name>.csv; full double precision (17 significant digits); `every`
   // keeps every k-th row (the last row is always kept).
   void WriteCsv(const std::string& name, const TimeSeriesTable& table, int every = 1);
+  // DIR/<name>.mat (MAT v5, compressed), the same rows as WriteCsv: `t`, the
+  // first column (k×1, seconds); `<name>`, the other columns (k×(c−1), one
+  // row per sample); `columns`, their names (a 1×(c−1) cell of strings).
+  // `name` must be a MATLAB identifier other than `t` and `columns`.
+  void WriteMat(const std::string& name, const TimeSeriesTable& table, int every = 1);
+  // WriteCsv or WriteMat, by the folder's series format.
+  void WriteSeries(const std::string& name, const TimeSeriesTable& table, int every = 1);
   // DIR/<name>.svg, listed in index.html with its caption.
   void WriteFigure(const std::string& name, const std::vector<PlotSeries>& series, const PlotOptions& options,
                    const std::string& caption = "");
   // DIR/summary.json (pretty-printed).
   void WriteSummary(const nlohmann::json& summary);
   // DIR/index.html: title, the summary as a table (nested objects flattened
-  // to dotted names), the figures, links to the CSV files. Call last.
+  // to dotted names), the figures, links to the series files. Call last.
   void WriteIndex(const std::string& notes_html = "");
-  // Closes a run: summary["files"] = the CSV files, summary.json, the figures
+  // Closes a run: summary["files"] = the series files, summary.json, the figures
   // and index.html (in that order); writes summary.json, then index.html with
   // `notes_text` (HTML-escaped) as its note; appends the names to *files when
   // given.
   void Finish(nlohmann::json& summary, const std::string& notes_text, std::vector<std::string>* files = nullptr);
 
   const std::vector<std::string>& figures() const { return figures_; }
-  const std::vector<std::string>& csv_files() const { return csv_files_; }
+  // The time-series files written (CSV or MAT), in order.
+  const std::vector<std::string>& series_files() const { return series_files_; }
+  SeriesFormat series_format() const { return series_format_; }
 
  private:
   std::filesystem::path dir_;
   std::string title_;
   nlohmann::json summary_;
-  std::vector<std::string> figures_, captions_, csv_files_;
+  SeriesFormat series_format_;
+  std::vector<std::string> figures_, captions_, series_files_;
 };
 
 // HTML-escapes text.

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "concord/problems/problem.h"
+#include "concord/problems/results_writer.h"
 #include "concord/problems/schema.h"
 
 namespace concord::problems {
@@ -85,8 +86,9 @@ using Designer = std::function<DesignOutcome(const DesignRequest&)>;
 
 struct SimulateRequest {
   const Problem* problem = nullptr;
-  std::string gains_path;         // --gains FILE ("" = design in process, exactly as `design` would)
-  std::filesystem::path out_dir;  // results folder (created by the caller)
+  std::string gains_path;                           // --gains FILE ("" = design in process, exactly as `design` would)
+  std::filesystem::path out_dir;                    // results folder (created by the caller)
+  SeriesFormat series_format = SeriesFormat::kCsv;  // --format: the time series as CSV or MAT files
   bool json = false;
   ProgressReporter* progress = nullptr;  // never null when called by the tool
 };
