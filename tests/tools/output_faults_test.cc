@@ -4,7 +4,7 @@
 // message and one JSON object, and leave no partial file (every file there
 // is complete: written to a temporary file, then renamed); a SIGINT sent
 // during a long `simulate` or `reproduce` leaves a consistent folder whose
-// summary says `interrupted`.
+// summary says `interrupted`. The same for MAT outputs (issue 17).
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -100,6 +100,45 @@ TEST(OutputFaults, FileSizeLimitIsExitOneAndLeavesNoPartialFile) {
   EXPECT_TRUE(testing::IsRunTimeFaultAnswer(r, "File too large"));
   ASSERT_TRUE(fs::is_directory(out));
   EXPECT_TRUE(NoTemporaryFiles(out));
+  EXPECT_FALSE(fs::exists(out / "summary.json")) << "the run's summary was written after a failed write";
+  for (const auto& e : fs::directory_iterator(out)) EXPECT_LE(fs::file_size(e.path()), 16u * 1024u) << e.path();
+}
+
+// The MAT outputs (issue 17): the same faults, the same answers. A MAT file
+// goes through matio, which does not check its own writes; the writer reads
+// the file back before the rename (concord/mat/mat_file.h).
+TEST(OutputFaults, ReadOnlyFolderIsExitOneForMatFilesAndLeavesNothing) {
+  const std::string prefix = AsUnprivileged();
+  if (prefix == "unavailable") GTEST_SKIP() << "root without setpriv access for nobody: permissions cannot bind";
+  const fs::path d = Scratch("read_only_mat");
+  const fs::path ro = d / "ro";
+  fs::create_directories(ro);
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                          fs::perms::others_read | fs::perms::others_exec);
+  const std::string problem = Quote(SourcePath("problems/data/thesis_ch6.yaml"));
+  const auto sim = RunCommand(prefix + Quote(CONCORD_TOOL) + " simulate " + problem +
+                              " --set time.horizon_s=0.2 --format mat --json --out " + Quote(ro.string()));
+  EXPECT_TRUE(testing::IsRunTimeFaultAnswer(sim, "Permission denied"));
+  const auto design = RunCommand(prefix + Quote(CONCORD_TOOL) + " design " + problem + " --json -o " +
+                                 Quote((ro / "gains.mat").string()));
+  EXPECT_TRUE(testing::IsRunTimeFaultAnswer(design, "Permission denied"));
+  EXPECT_TRUE(testing::IsRunTimeFaultAnswer(design, "gains.mat' (create)"));
+  EXPECT_TRUE(fs::is_empty(ro)) << "a read-only folder got a file";
+  fs::permissions(ro, fs::perms::owner_all);
+}
+
+TEST(OutputFaults, FileSizeLimitWithMatSeriesIsExitOneAndLeavesNoPartialFile) {
+  const fs::path d = Scratch("file_size_mat");
+  const fs::path out = d / "run";
+  // 16 KiB: the barrier series fits compressed, 20 s of states (about 100 KB compressed) do not.
+  const auto r = RunCommand("bash -c " + Quote("ulimit -f 16; exec " + Quote(CONCORD_TOOL) + " simulate " +
+                                               SourcePath("problems/data/thesis_ch6.yaml") +
+                                               " --set time.horizon_s=20 --format mat --json --out " + out.string()));
+  EXPECT_TRUE(testing::IsRunTimeFaultAnswer(r, "File too large"));
+  EXPECT_TRUE(testing::IsRunTimeFaultAnswer(r, "states.mat"));
+  ASSERT_TRUE(fs::is_directory(out));
+  EXPECT_TRUE(NoTemporaryFiles(out));
+  EXPECT_FALSE(fs::exists(out / "states.mat")) << "a truncated MAT file was renamed into place";
   EXPECT_FALSE(fs::exists(out / "summary.json")) << "the run's summary was written after a failed write";
   for (const auto& e : fs::directory_iterator(out)) EXPECT_LE(fs::file_size(e.path()), 16u * 1024u) << e.path();
 }
