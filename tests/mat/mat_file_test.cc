@@ -49,6 +49,7 @@ TEST(MatFile, EveryKindReadsBackInScipy) {
   out.WriteScalar("x", std::numeric_limits<double>::infinity());
   out.WriteScalar("nan", std::nan(""));
   out.Write("empty", MatValue());
+  out.WriteMatrix("none", Eigen::MatrixXd(0, 3));  // a series with no rows
   out.Write("v", MatValue::Column({3.0, 4.0, 5.0}));
   out.Write("z", MatValue::Complex(z));
   out.Write("yes", MatValue::Logical(true));
@@ -71,7 +72,7 @@ TEST(MatFile, EveryKindReadsBackInScipy) {
 
   const json m = Dump(d / "kinds.mat");
   ASSERT_TRUE(m.is_object());
-  EXPECT_EQ(m.size(), 14u) << m.dump();
+  EXPECT_EQ(m.size(), 15u) << m.dump();
   EXPECT_EQ(m["A"]["kind"], "float64");
   EXPECT_EQ(m["A"]["shape"], json({2, 3}));
   const std::vector<double> a = m["A"]["value"].get<std::vector<double>>();  // column-major
@@ -82,6 +83,7 @@ TEST(MatFile, EveryKindReadsBackInScipy) {
   EXPECT_EQ(m["x"]["value"], json({"inf"}));  // the dump's word for a non-finite double
   EXPECT_EQ(m["nan"]["value"], json({"nan"}));
   EXPECT_EQ(m["empty"]["shape"], json({0, 0}));
+  EXPECT_EQ(m["none"]["shape"], json({0, 3}));
   EXPECT_EQ(m["v"]["shape"], json({3, 1}));
   EXPECT_EQ(m["v"]["value"], json({3.0, 4.0, 5.0}));
   EXPECT_EQ(m["z"]["kind"], "complex");

@@ -1,4 +1,4 @@
-// SVG plots, the results folder and the progress reporter.
+// SVG plots, the results folder (CSV and MAT series) and the progress reporter.
 
 #include "concord/problems/svg_plot.h"
 
@@ -12,6 +12,7 @@
 
 #include "concord/problems/progress_reporter.h"
 #include "concord/problems/results_writer.h"
+#include "support/checkers.h"
 
 namespace concord::problems {
 namespace {
@@ -141,6 +142,46 @@ TEST(ResultsWriter, FolderWithCsvSummaryFigureAndIndex) {
   EXPECT_NE(html.str().find("periodic.events"), std::string::npos);
   EXPECT_NE(html.str().find("href=\"states.csv\""), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir / "states.svg"));
+}
+
+// The MAT series hold the CSV's rows (read back by scipy.io.loadmat,
+// tests/tools/mat_readback.py dump); the folder lists and links them.
+TEST(ResultsWriter, MatSeriesHoldTheCsvRowsAndNamesMustBeMatlabIdentifiers) {
+  SeriesFormat f = SeriesFormat::kCsv;
+  EXPECT_TRUE(ParseSeriesFormat("mat", &f));
+  EXPECT_EQ(f, SeriesFormat::kMat);
+  EXPECT_FALSE(ParseSeriesFormat("MAT", &f));
+  EXPECT_FALSE(ParseSeriesFormat("", &f));
+  EXPECT_STREQ(SeriesFormatName(SeriesFormat::kCsv), "csv");
+  const std::filesystem::path dir = concord::testing::ScratchFolder("results_writer", "mat");
+  ResultsWriter w(dir, "demo", SeriesFormat::kMat);
+  TimeSeriesTable table;
+  table.columns = {"t_s", "x_0", "x_1"};
+  for (int i = 0; i < 10; ++i) table.AddRow({0.1 * i, 1.0 * i, 0.1 + i});
+  w.WriteSeries("states", table, 3);
+  EXPECT_THROW(w.WriteMat("t", table), std::invalid_argument);
+  EXPECT_THROW(w.WriteMat("columns", table), std::invalid_argument);
+  EXPECT_THROW(w.WriteMat("2states", table), std::invalid_argument);
+  EXPECT_EQ(w.series_files(), std::vector<std::string>{"states.mat"});
+  nlohmann::json summary = nlohmann::json::object();
+  w.Finish(summary, "note");
+  EXPECT_EQ(summary["files"], nlohmann::json({"states.mat", "summary.json", "index.html"}));
+  EXPECT_FALSE(std::filesystem::exists(dir / "states.csv"));
+  EXPECT_NE(concord::testing::ReadText(dir / "index.html").find("href=\"states.mat\""), std::string::npos);
+  const auto r =
+      concord::testing::RunCommand("/usr/bin/python3 '" + concord::testing::SourcePath("tests/tools/mat_readback.py") +
+                                   "' dump '" + (dir / "states.mat").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json m = nlohmann::json::parse(r.out);
+  EXPECT_EQ(m.size(), 3u) << m.dump();
+  EXPECT_EQ(m["t"]["shape"], nlohmann::json({4, 1}));  // rows 0, 3, 6 and the last (9)
+  EXPECT_EQ(m["t"]["value"], nlohmann::json({0.0, 0.1 * 3, 0.1 * 6, 0.1 * 9}));
+  EXPECT_EQ(m["states"]["shape"], nlohmann::json({4, 2}));
+  EXPECT_EQ(m["states"]["value"],
+            nlohmann::json({0.0, 3.0, 6.0, 9.0, 0.1 + 0, 0.1 + 3, 0.1 + 6, 0.1 + 9}));  // by column
+  ASSERT_EQ(m["columns"]["value"].size(), 2u);
+  EXPECT_EQ(m["columns"]["value"][0]["value"], "x_0");
+  EXPECT_EQ(m["columns"]["value"][1]["value"], "x_1");
 }
 
 TEST(ProgressReporter, SilentWhenDisabledOrJson) {
