@@ -17,9 +17,9 @@
 namespace concord::mat {
 namespace {
 
-// matio reports through a log function; by default it prints to stderr (and
-// aborts on its "error" level). Concord's replaces it once: messages go to
-// the calling thread's capture, or nowhere.
+// matio reports through a log function that by default prints to stderr
+// (the command line's stderr is one line). Concord's replaces it once:
+// messages go to the calling thread's capture, or nowhere.
 thread_local std::string* log_capture = nullptr;
 
 void CaptureLog(int /*level*/, char* message) {
