@@ -111,6 +111,17 @@ TEST(MatOutput, GainsComparisonFailsOnAChangedMissingOrExtraField) {
   EXPECT_NE(r.out.find("/certificate/margins/worst"), std::string::npos) << r.out;
 }
 
+// Concord reads gains from the JSON file only: a MAT file given to --gains is bad input saying so.
+TEST(MatOutput, GainsMatFileGivenToSimulateIsBadInputPointingToTheJsonFile) {
+  const fs::path d = testing::ScratchFolder("mat_output", "gains_mat_to_simulate");
+  ASSERT_NO_FATAL_FAILURE(DesignBoth("problems/data/thesis_ch6.yaml", d));
+  const auto r = RunConcord("simulate " + Quote(SourcePath("problems/data/thesis_ch6.yaml")) + " --gains " +
+                            Quote((d / "gains.mat").string()) + " --json --out " + Quote((d / "out").string()));
+  EXPECT_TRUE(testing::IsBadInputAnswer(r, "gains.mat"));
+  EXPECT_NE(r.err.find("a MAT gains file is an export"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "out")) << "a results folder for bad input";
+}
+
 // Runs `problem` twice, CSV (the default) and --format mat, into `dir`/csv and `dir`/mat.
 void SimulateBoth(const std::string& problem, const std::string& sets, const fs::path& dir) {
   const std::string p = Quote(SourcePath(problem)) + " " + sets;

@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "command.h"
+#include "concord/design/gains_mat_writer.h"
 #include "concord/io/input_error.h"
 #include "concord/problems/interrupt.h"
 #include "concord/problems/problem_loader.h"
@@ -61,6 +62,10 @@ const bool kRegistered = RegisterCommand(
          }
          if (!args->gains.empty() && !std::ifstream(args->gains))  // before the results folder is made
            throw io::InputError::At(args->gains, "cannot read the gains file '" + args->gains + "'");
+         if (design::IsMatFilePath(args->gains))  // `design -o X.mat` exports; the reader reads the JSON file
+           throw io::InputError::At(args->gains, "--gains " + args->gains +
+                                                     ": a MAT gains file is an export for other tools; --gains "
+                                                     "reads the JSON gains file (concord design -o gains.json)");
          std::error_code ec;
          std::filesystem::create_directories(args->out, ec);
          if (ec || !std::filesystem::is_directory(args->out))
