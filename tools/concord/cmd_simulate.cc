@@ -1,7 +1,9 @@
-// concord simulate PROBLEM.yaml [--gains GAINS.json] --out DIR [--json] [--set …]:
+// concord simulate PROBLEM.yaml [--gains GAINS.json] --out DIR [--format csv|mat] [--json] [--set …]:
 // runs the online controllers on the problem, dispatched to the simulator
 // that chapter code registered (problems/scenario_registry.h). Without
-// --gains the simulator runs the design first, in process.
+// --gains the simulator runs the design first, in process. --format picks
+// how the results folder holds the time series: CSV files (the default) or
+// MAT files (docs/results_format.md).
 
 #include <filesystem>
 #include <fstream>
@@ -9,6 +11,7 @@
 #include <memory>
 
 #include "command.h"
+#include "concord/design/gains_mat_writer.h"
 #include "concord/io/input_error.h"
 #include "concord/io/output_folder.h"
 #include "concord/problems/interrupt.h"
@@ -23,6 +26,7 @@ struct SimulateArgs {
   std::string file;
   std::string gains;
   std::string out;
+  std::string format = "csv";
 };
 
 const bool kRegistered = RegisterCommand(
@@ -33,8 +37,13 @@ const bool kRegistered = RegisterCommand(
        sub->add_option("PROBLEM", args->file, "problem file (YAML or JSON)")->required();
        sub->add_option("--gains", args->gains, "gains file from `concord design -o` (default: design in process)");
        sub->add_option("--out", args->out, "results folder (CSV, summary.json, SVG figures, index.html)")->required();
+       sub->add_option("--format", args->format,
+                       "time series as csv (default) or mat (MAT v5 files: t, the series, its column names)");
        return std::function<int()>([args, &common]() -> int {
          common.input = args->file;
+         problems::SeriesFormat series_format = problems::SeriesFormat::kCsv;
+         if (!problems::ParseSeriesFormat(args->format, &series_format))
+           throw io::InputError("--format", "must be one of csv, mat", "'" + args->format + "'");
          problems::InstallInterruptHandler();  // SIGINT: a consistent folder whose summary says interrupted
          const problems::Problem problem = problems::LoadProblemFile(args->file, common.sets);
          const problems::Simulator* simulator = problems::FindSimulator(problem.controller_kind);
@@ -54,12 +63,17 @@ const bool kRegistered = RegisterCommand(
          }
          if (!args->gains.empty() && !std::ifstream(args->gains))  // before the results folder is made
            throw io::InputError::At(args->gains, "cannot read the gains file '" + args->gains + "'");
+         if (design::IsMatFilePath(args->gains))  // `design -o X.mat` exports; the reader reads the JSON file
+           throw io::InputError::At(args->gains, "--gains " + args->gains +
+                                                     ": a MAT gains file is an export for other tools; --gains "
+                                                     "reads the JSON gains file (concord design -o gains.json)");
          io::CreateOutputFolder(args->out, "results folder");
          problems::ProgressReporter progress = problems::ProgressReporter::Automatic(common.json);
          problems::SimulateRequest request;
          request.problem = &problem;
          request.gains_path = args->gains;
          request.out_dir = args->out;
+         request.series_format = series_format;
          request.json = common.json;
          request.progress = &progress;
          const problems::SimulateOutcome outcome = (*simulator)(request);
