@@ -30,12 +30,6 @@ namespace fs = std::filesystem;
 
 const fs::path kRoot = fs::weakly_canonical(fs::path(CONCORD_SOURCE_DIR));
 
-// Top-level folders of the repository: a path starting with one of them is a
-// citation relative to the repository root.
-const std::vector<std::string> kTopFolders = {"bench/",    "cmake/",  "design/", "distributed/", "docs/",
-                                              "examples/", "models/", "online/", "problems/",    "python/",
-                                              "scripts/",  "tests/",  "tools/"};
-
 bool IsPathChar(char c) {
   return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '/' || c == '+';
 }
@@ -96,7 +90,10 @@ struct Finding {
 
 class Scanner {
  public:
-  explicit Scanner(std::set<std::string> basenames) : basenames_(std::move(basenames)) {}
+  // `top_folders`: the repository's top-level folders ("design/", …); a path
+  // starting with one of them is a citation relative to the repository root.
+  Scanner(std::set<std::string> basenames, std::set<std::string> top_folders)
+      : basenames_(std::move(basenames)), top_folders_(std::move(top_folders)) {}
 
   void Scan(const std::string& rel, const std::string& text) {
     const fs::path dir = (kRoot / rel).parent_path();
@@ -143,7 +140,7 @@ class Scanner {
       return;
     }
     if (pattern) return;
-    for (const std::string& top : kTopFolders) {
+    for (const std::string& top : top_folders_) {
       if (token.rfind(top, 0) == 0 && token.size() > top.size()) {
         if (!ExistsAsCitation(token)) Add(rel, line, token, "names a repository path that does not exist");
         return;
@@ -170,6 +167,7 @@ class Scanner {
   }
 
   std::set<std::string> basenames_;
+  std::set<std::string> top_folders_;
   std::vector<Finding> findings_;
 };
 
@@ -177,9 +175,17 @@ TEST(SelfContained, NoTrackedFileRefersOutsideTheRepository) {
   const std::vector<std::string> files = TrackedFiles();
   ASSERT_GT(files.size(), 100u) << "expected the repository's files under " << kRoot;
   std::set<std::string> basenames;
-  for (const std::string& f : files) basenames.insert(fs::path(f).filename().string());
+  // Every top-level folder that holds a tracked file, so a module added later
+  // (io/, mat/, python/, …) is checked without a list to keep up to date.
+  std::set<std::string> top_folders;
+  for (const std::string& f : files) {
+    basenames.insert(fs::path(f).filename().string());
+    const size_t slash = f.find('/');
+    if (slash != std::string::npos && f[0] != '.') top_folders.insert(f.substr(0, slash + 1));
+  }
+  EXPECT_TRUE(top_folders.count("design/") && top_folders.count("online/")) << "the repository's folders not found";
 
-  Scanner scanner(basenames);
+  Scanner scanner(basenames, top_folders);
   size_t scanned = 0;
   for (const std::string& rel : files) {
     // The copied public suites are third-party data, not citations; this
