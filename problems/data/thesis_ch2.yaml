@@ -70,3 +70,42 @@ design:
   M: pseudo_inverse   # CHOICE: M = (B^T B)^-1 B^T (docs/thesis_notes.md)
   eigenvalues: extreme   # lambda_1 = 1 and lambda_5 = 4 of the ring
   search_evaluations: 60  # CHOICE: NLopt evaluations per gain search (each 1-2 SDP solves)
+
+# What Section 2.4 prints, judged by the report against this run
+# (problems/include/concord/problems/thesis_claim.h; docs/thesis_notes.md, Ch. 2).
+thesis_claims:
+  - id: gamma_2_19
+    section: "2.4"
+    equation: "(2.19)"
+    statement: "Theorem 2.1 through LMI (2.19) at epsilon = 0.8, tau_M = 1 gives gamma = 0.17"
+    value: 0.17
+    tolerance: 0.005          # printed to two decimals
+    concord: design.lmi_2_19.gamma
+    premises:
+      - {path: design.lmi_2_19.status, word: feasible, refuted_by: [infeasible]}
+    evidence: [design.data.epsilon, design.data.tau_max, design.data.lambdas, design.lmi_2_19.sdp.status,
+               design.lmi_2_19.sdp.infeasibility_certificate, design.lmi_2_19.sdp.message]
+    note: >-
+      An infeasible (2.19) has no gamma at all. The infeasibility is the SDP's phase I certificate
+      (a dual matrix X with tr X = 1); CSDP finds the same on this data (tests/design/data/theorem_2_1_reference.py).
+  - id: gain_2_19
+    section: "2.4"
+    equation: "(2.19)"
+    statement: "the gain from (2.19) at epsilon = 0.8, tau_M = 1 is K = [-0.3525 0.1705]"
+    matrix: [[-0.3525, 0.1705]]
+    tolerance: 5.0e-5         # printed to four decimals
+    concord: design.lmi_2_19.K
+    premises:
+      - {path: design.lmi_2_19.status, word: feasible, refuted_by: [infeasible]}
+    evidence: [design.lmi_2_19.sdp.status, design.analysis_search.status, design.analysis_search.message]
+  - id: printed_gain_stable
+    section: "2.4"
+    equation: "(2.19)"
+    statement: "the printed K = [-0.3525 0.1705] is certified by Theorem 2.1, so A - lambda B K is Schur stable for every non-zero Laplacian eigenvalue lambda"
+    value: 1.0
+    relation: below
+    concord: design.thesis.spectral_radius_A_minus_lambda_BK
+    evidence: [design.thesis.lambdas, design.thesis.K]
+    note: >-
+      A certificate of Theorem 2.1 makes each Laplacian mode's closed loop A - lambda B K converge, so its
+      spectral radius must be below 1 (u_i = K sum_j a_ij (alpha_ij x_j - x_i), docs/thesis_notes.md).

@@ -51,3 +51,14 @@ controller:
   dwell_time_s: 0.0         # the thesis' rule: no dwell time
   periodic_period_s: 0.001  # CHOICE: periodic sampling at 1 ms for "periodic_updates"
   event_time_tolerance_s: 1.0e-9
+
+# What Section 3.5 states, judged by the report against this run (thesis_claim.h).
+thesis_claims:
+  - id: hysteresis_assumption
+    section: "3.5"
+    equation: "(3.2)"
+    statement: "the example's hysteresis parameters satisfy the assumption c_i > H_i of (3.2)"
+    holds: true
+    concord: simulation.hysteresis_assumption_holds
+    evidence: [simulation.hysteresis_c_greater_than_H]
+    note: "c = [0.5 0.6 0.4 0.7], H = [1 1 0.9 0.8] as printed (docs/thesis_notes.md, Ch. 3: c_i < H_i)."

@@ -70,3 +70,25 @@ controller:
   delta: 0.01
   epsilon: 0.01
   rbf: {nodes: 41, lower: -2.0, upper: 2.0, width: 0.1, layout: diagonal}   # diagonal centres: docs/thesis_notes.md
+
+# What Section 4.4 states, judged by the report against this run (thesis_claim.h).
+thesis_claims:
+  - id: constraint_4_2
+    section: "4.4"
+    equation: "(4.2)"
+    statement: "Chapter 4's main result: under the faults of Table 4.1 every signal stays bounded and every output inside -2.2 < x_i1 < 2"
+    value: 0.0
+    relation: above
+    concord: simulation.min_constraint_margin
+    premises:
+      - {path: simulation.status, word: completed, refuted_by: [non_finite, constraint_violated]}
+    evidence: [simulation.failure, simulation.min_constraint_margin_agent, simulation.min_constraint_margin_time_s]
+    min_horizon_s: 30
+  - id: table_4_1_reactor_1
+    section: "4.4"
+    equation: "Table 4.1"
+    statement: "the fault of reactor 1 (rho_1 = 0.4 sin t + 0.3, bias 0.5 t) satisfies 0 < rho_i(t) <= 1 with a bounded bias"
+    holds: true
+    concord: simulation.agents[0].fault_table41_satisfied
+    evidence: ["simulation.agents[0].fault_rho_range", "simulation.agents[0].fault_h_range"]
+    min_horizon_s: 30

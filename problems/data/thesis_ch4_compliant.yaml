@@ -72,3 +72,18 @@ controller:
   delta: 0.01
   epsilon: 0.01
   rbf: {nodes: 41, lower: -2.0, upper: 2.0, width: 0.1, layout: diagonal}   # diagonal centres: docs/thesis_notes.md
+
+# Chapter 4's guarantee with faults that satisfy its assumptions (thesis_claim.h).
+thesis_claims:
+  - id: constraint_4_2
+    section: "4.4"
+    equation: "(4.2)"
+    statement: "Chapter 4's main result: with faults inside the assumptions every signal stays bounded and every output inside -2.2 < x_i1 < 2"
+    value: 0.0
+    relation: above
+    concord: simulation.min_constraint_margin
+    premises:
+      - {path: simulation.status, word: completed, refuted_by: [non_finite, constraint_violated]}
+    evidence: [simulation.failure, simulation.min_constraint_margin_agent, simulation.min_constraint_margin_time_s]
+    min_horizon_s: 30
+    note: "Not the printed faults: rho_3 and h_1 are changed so that Table 4.1's assumptions hold (see the file's header)."

@@ -68,3 +68,17 @@ controller:
   # Simulation only (not the law): Rosenbrock 4, tolerance 1e-5 (the defaults; see
   # problems/src/chapter5_scenario.cc for why an implicit method and this tolerance).
   integrator: {method: rosenbrock4, tolerance: 1.0e-5}
+
+# Section 5.4's guarantee, judged by the report against this run (thesis_claim.h).
+thesis_claims:
+  - id: constraint_5_32
+    section: "5.4"
+    equation: "(5.32)"
+    statement: "the outputs stay inside the time-varying asymmetric constraints with every signal bounded, whatever the control directions"
+    value: 0.0
+    relation: above
+    concord: simulation.min_constraint_margin
+    premises:
+      - {path: simulation.status, word: completed, refuted_by: [non_finite, constraint_violated]}
+    evidence: [simulation.failure, simulation.gain_signs, simulation.tracking_rms_last_20pct]
+    min_horizon_s: 30

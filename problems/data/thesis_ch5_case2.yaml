@@ -78,3 +78,17 @@ controller:
 # Release, ~56 000 steps); the full 30 s cost about 1.9 min (~193 000 steps), which
 # `concord simulate` runs.
 output: {reproduce_horizon_s: 10.0}
+
+# Section 5.4's guarantee, judged by the report against this run (thesis_claim.h).
+thesis_claims:
+  - id: constraint_5_32
+    section: "5.4"
+    equation: "(5.32)"
+    statement: "the outputs stay inside the time-varying asymmetric constraints with every signal bounded, whatever the control directions"
+    value: 0.0
+    relation: above
+    concord: simulation.min_constraint_margin
+    premises:
+      - {path: simulation.status, word: completed, refuted_by: [non_finite, constraint_violated]}
+    evidence: [simulation.failure, simulation.gain_signs, simulation.tracking_rms_last_20pct]
+    min_horizon_s: 10

@@ -60,3 +60,31 @@ design:
   Q: [[0.05, 0, 0, 0], [0, 0.05, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]   # (6.25)
   R: [[1, 0], [0, 1]]                                                 # (6.26)
   thesis_K: [[0.2236, 0, 1.2030, 0], [0, 0.2236, 0, 1.2030]]          # (6.27)
+
+# What Section 6.4 prints and the chapter's safety guarantee, judged by the report against this run (thesis_claim.h).
+thesis_claims:
+  - id: lqr_gain_6_27
+    section: "6.4"
+    equation: "(6.27)"
+    statement: "the LQR consensus gain of (6.25)-(6.27) is K = [0.2236 0 1.2030 0; 0 0.2236 0 1.2030]"
+    matrix: [[0.2236, 0, 1.2030, 0], [0, 0.2236, 0, 1.2030]]
+    tolerance: 5.0e-5         # printed to four decimals
+    concord: simulation.K
+    evidence: [simulation.c]
+  - id: barrier_6_15
+    section: "6.4"
+    equation: "(6.15)"
+    statement: "the ZBF-QP (6.24) keeps every robot pair and robot-obstacle pair in the safe set: h_ij >= 0 at all times"
+    value: 0.0
+    relation: at_least
+    concord: simulation.min_barrier
+    evidence: [simulation.min_barrier_obstacles, simulation.qp_infeasible_steps, simulation.fallback_steps]
+    min_horizon_s: 30
+  - id: clearance_6_4
+    section: "6.4"
+    equation: ""
+    statement: "no two robots come closer than the safety distance D_s (nor a robot closer to an obstacle than D_s plus its radius)"
+    value: 0.0
+    relation: at_least
+    concord: simulation.min_clearance
+    min_horizon_s: 30

@@ -50,6 +50,15 @@ std::string ProblemFormatReference() {
     o << "\n### `" << section << "`\n\n" << f->children->doc() << "\n\n";
     Table(o, *f->children, section);
   }
+  {
+    const Field* claims = root.Find("thesis_claims");
+    o << "\n### `thesis_claims[i]`\n\n"
+      << claims->element->children->doc()
+      << ". The report judges each claim against the run (claim_verdict.h): reproduced, refuted (a premise's "
+         "refuting word, or the value breaks the relation) or not comparable (no definite answer, a value "
+         "absent or of another shape, a run shorter than min_horizon_s).\n\n";
+    Table(o, *claims->element->children, "thesis_claims[i]");
+  }
   o << "\n### `agents[i]`\n\nEvery agent has `x0` (required, vector of the model's state size) and may override "
        "any parameter of its model kind.\n";
   for (const std::string& name : ModelKindNames()) {

@@ -11,6 +11,7 @@
 #include "concord/io/input_limits.h"
 #include "concord/problems/scenario_registry.h"
 #include "concord/problems/scenario_runner.h"
+#include "concord/problems/thesis_claim.h"
 #include "internal/set_path.h"
 #include "internal/yaml_budget.h"
 #include "internal/yaml_validator.h"
@@ -374,6 +375,13 @@ Problem Build(const YAML::Node& root, ValidationContext& ctx, const std::string&
   p.controller = tree["controller"];
   p.design = tree["design"];
   p.output = tree["output"];
+  if (tree.contains("thesis_claims")) {
+    try {
+      CheckThesisClaims(tree["thesis_claims"]);
+    } catch (const InputError& e) {
+      throw InputError::At(e.field(), source + ": " + e.what());
+    }
+  }
   for (const auto& [sym, bound] : ctx.dims) p.dims[sym] = bound.value;
 
   const YAML::Node model_node = Child(root, "model");
@@ -505,6 +513,10 @@ Schema ProblemSchema(const std::string& model_kind, const std::string& controlle
   root.Map("controller", controller, "controller").Required();
   root.Map("design", design, "design options (per controller kind)").DefaultDoc("{} with the kind's defaults");
   root.Map("output", OutputSchema(), "results options").DefaultDoc("{} with the defaults");
+  root.ListOfMaps("thesis_claims", ThesisClaimSchema(),
+                  "the thesis' printed values this scenario is judged against (thesis_claim.h); the report computes "
+                  "each verdict from the run")
+      .DefaultDoc("absent (no claims: not a thesis example, or nothing printed to compare)");
   return root;
 }
 
