@@ -39,7 +39,65 @@ std::string TickLabel(double v, double step) {
   return s.str();
 }
 
+// Legend swatch and points for a marker series.
+void Marker(std::ostringstream& s, MarkerShape shape, double x, double y, const std::string& colour) {
+  switch (shape) {
+    case MarkerShape::kDot:
+      s << "<circle cx=\"" << Num(x) << "\" cy=\"" << Num(y) << "\" r=\"2\"/>";
+      break;
+    case MarkerShape::kRing:
+      s << "<circle cx=\"" << Num(x) << "\" cy=\"" << Num(y) << "\" r=\"3\" fill=\"none\" stroke=\"" << colour
+        << "\"/>";
+      break;
+    case MarkerShape::kCross:
+      s << "<path d=\"M" << Num(x - 3) << "," << Num(y - 3) << "L" << Num(x + 3) << "," << Num(y + 3) << "M"
+        << Num(x - 3) << "," << Num(y + 3) << "L" << Num(x + 3) << "," << Num(y - 3) << "\" stroke=\"" << colour
+        << "\" stroke-width=\"1.2\"/>";
+      break;
+  }
+}
+
 }  // namespace
+
+std::string WheelColour(double fraction) {
+  fraction -= std::floor(fraction);
+  std::ostringstream s;
+  s << "hsl(" << static_cast<int>(std::lround(360.0 * fraction)) % 360 << ",80%,42%)";
+  return s.str();
+}
+
+PlotSeries ThinnedForPlot(const PlotSeries& series, int max_points) {
+  const size_t n = std::min(series.x.size(), series.y.size());
+  if (series.markers || max_points <= 0 || n <= static_cast<size_t>(max_points)) return series;
+  PlotSeries out = series;
+  out.x.clear();
+  out.y.clear();
+  const size_t buckets = std::max<size_t>(1, static_cast<size_t>(max_points) / 4);
+  std::vector<size_t> keep;
+  for (size_t b = 0; b < buckets; ++b) {
+    const size_t lo = b * n / buckets, hi = (b + 1) * n / buckets;
+    if (lo >= hi) continue;
+    size_t imin = lo, imax = lo, ibad = n;
+    for (size_t i = lo; i < hi; ++i) {
+      if (!std::isfinite(series.y[i]) || !std::isfinite(series.x[i])) {
+        if (ibad == n) ibad = i;
+        continue;
+      }
+      if (!std::isfinite(series.y[imin]) || series.y[i] < series.y[imin]) imin = i;
+      if (!std::isfinite(series.y[imax]) || series.y[i] > series.y[imax]) imax = i;
+    }
+    std::vector<size_t> k = {lo, imin, imax, hi - 1};
+    if (ibad != n) k.push_back(ibad);
+    std::sort(k.begin(), k.end());
+    for (size_t i : k)
+      if (keep.empty() || keep.back() != i) keep.push_back(i);
+  }
+  for (size_t i : keep) {
+    out.x.push_back(series.x[i]);
+    out.y.push_back(series.y[i]);
+  }
+  return out;
+}
 
 std::vector<double> NiceTicks(double lo, double hi, int target) {
   if (!(hi > lo)) return {lo};
@@ -55,7 +113,10 @@ std::vector<double> NiceTicks(double lo, double hi, int target) {
   return ticks;
 }
 
-std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const PlotOptions& o) {
+std::string RenderSvgPlot(const std::vector<PlotSeries>& given, const PlotOptions& o) {
+  std::vector<PlotSeries> series;
+  series.reserve(given.size());
+  for (const PlotSeries& g : given) series.push_back(ThinnedForPlot(g, o.max_points_per_series));
   const double W = o.width_px, H = o.height_px;
   const double left = 78, right = 170, top = 36, bottom = 52;
   const double pw = W - left - right, ph = H - top - bottom;
@@ -80,6 +141,18 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const PlotOptio
     const double pad = 0.05 * (ymax - ymin);
     ymin -= pad;
     ymax += pad;
+  }
+  if (o.equal_axes && !o.log_y) {
+    // Widen the range that needs fewer units per pixel, about its centre.
+    const double xpad = 0.05 * (xmax - xmin);
+    xmin -= xpad;
+    xmax += xpad;
+    const double units_per_px = std::max((xmax - xmin) / pw, (ymax - ymin) / ph);
+    const double xc = 0.5 * (xmin + xmax), yc = 0.5 * (ymin + ymax);
+    xmin = xc - 0.5 * units_per_px * pw;
+    xmax = xc + 0.5 * units_per_px * pw;
+    ymin = yc - 0.5 * units_per_px * ph;
+    ymax = yc + 0.5 * units_per_px * ph;
   }
   auto X = [&](double x) { return left + (x - xmin) / (xmax - xmin) * pw; };
   auto Y = [&](double y) { return top + (ymax - ty(y)) / (ymax - ymin) * ph; };
@@ -137,13 +210,13 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const PlotOptio
   // series
   for (size_t k = 0; k < series.size(); ++k) {
     const PlotSeries& sr = series[k];
-    const char* colour = kColours[k % 10];
+    const std::string colour = sr.colour.empty() ? kColours[k % 10] : sr.colour;
     const size_t n = std::min(sr.x.size(), sr.y.size());
     if (sr.markers) {
       s << "<g class=\"series\" fill=\"" << colour << "\">";
       for (size_t i = 0; i < n; ++i) {
         if (!std::isfinite(sr.x[i]) || !std::isfinite(sr.y[i]) || (o.log_y && sr.y[i] <= 0)) continue;
-        s << "<circle cx=\"" << Num(X(sr.x[i])) << "\" cy=\"" << Num(Y(sr.y[i])) << "\" r=\"2\"/>";
+        Marker(s, sr.marker, X(sr.x[i]), Y(sr.y[i]), colour);
       }
       s << "</g>\n";
       continue;
@@ -152,8 +225,8 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const PlotOptio
     int count = 0;
     auto flush = [&]() {
       if (count > 0)
-        s << "<polyline class=\"series\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\"1.5\" points=\""
-          << pts.str() << "\"/>\n";
+        s << "<polyline class=\"series\" fill=\"none\" stroke=\"" << colour << "\" stroke-width=\""
+          << Num(sr.line_width) << "\" points=\"" << pts.str() << "\"/>\n";
       pts.str("");
       count = 0;
     };
@@ -168,14 +241,27 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& series, const PlotOptio
     flush();
   }
   // legend
+  // Only labelled series get an entry (a swarm's robots have none).
   s << "<g class=\"legend\">\n";
+  int row = 0;
+  const double lx = left + pw + 12;
   for (size_t k = 0; k < series.size(); ++k) {
-    const double ly = top + 10 + 18.0 * static_cast<double>(k);
-    const double lx = left + pw + 12;
-    s << "<line x1=\"" << lx << "\" y1=\"" << ly << "\" x2=\"" << lx + 22 << "\" y2=\"" << ly << "\" stroke=\""
-      << kColours[k % 10] << "\" stroke-width=\"2\"/><text x=\"" << lx + 28 << "\" y=\"" << ly + 4 << "\">"
-      << Escape(series[k].label) << "</text>\n";
+    if (series[k].label.empty()) continue;
+    const double ly = top + 10 + 18.0 * row++;
+    const std::string colour = series[k].colour.empty() ? kColours[k % 10] : series[k].colour;
+    if (series[k].markers) {
+      s << "<g fill=\"" << colour << "\">";
+      Marker(s, series[k].marker, lx + 11, ly, colour);
+      s << "</g>";
+    } else {
+      s << "<line x1=\"" << lx << "\" y1=\"" << ly << "\" x2=\"" << lx + 22 << "\" y2=\"" << ly << "\" stroke=\""
+        << colour << "\" stroke-width=\"2\"/>";
+    }
+    s << "<text x=\"" << lx + 28 << "\" y=\"" << ly + 4 << "\">" << Escape(series[k].label) << "</text>\n";
   }
+  if (!o.legend_note.empty())
+    s << "<text x=\"" << lx << "\" y=\"" << top + 14 + 18.0 * row << "\" font-size=\"11\">" << Escape(o.legend_note)
+      << "</text>\n";
   s << "</g>\n</svg>\n";
   return s.str();
 }
