@@ -14,6 +14,10 @@ void FolderRecorder::Figure(const std::string& name, const std::vector<PlotSerie
   if (figures_) writer_.WriteFigure(name, series, options, caption);
 }
 
+void FolderRecorder::Text(const std::string& name, const std::string& text) {
+  if (figures_) writer_.WriteAttachment(name, text);
+}
+
 void FolderRecorder::Finish(nlohmann::json& summary, const std::string& text) {
   files_.clear();
   writer_.Finish(summary, text, &files_);
@@ -29,6 +33,12 @@ void MemoryRecorder::Figure(const std::string& name, const std::vector<PlotSerie
   if (!figures_) return;
   if (!figure_series_.count(name)) order_.push_back(name + ".svg");
   figure_series_[name] = series;
+}
+
+void MemoryRecorder::Text(const std::string& name, const std::string& text) {
+  if (!figures_) return;
+  if (!texts_.count(name)) order_.push_back(name);
+  texts_[name] = text;
 }
 
 void MemoryRecorder::Finish(nlohmann::json& summary, const std::string& text) {

@@ -167,6 +167,11 @@ void ResultsWriter::WriteFigure(const std::string& name, const std::vector<PlotS
   captions_.push_back(caption.empty() ? options.title : caption);
 }
 
+void ResultsWriter::WriteAttachment(const std::string& name, const std::string& text) {
+  WriteText(dir_ / name, text);
+  if (std::find(attachments_.begin(), attachments_.end(), name) == attachments_.end()) attachments_.push_back(name);
+}
+
 void ResultsWriter::WriteSummary(const nlohmann::json& summary) {
   summary_ = summary;
   WriteText(dir_ / "summary.json", summary.dump(2) + "\n");
@@ -177,6 +182,7 @@ void ResultsWriter::Finish(nlohmann::json& summary, const std::string& notes_tex
   for (const std::string& f : csv_files_) listed.push_back(f);
   listed.push_back("summary.json");
   for (const std::string& f : figures_) listed.push_back(f);
+  for (const std::string& f : attachments_) listed.push_back(f);
   listed.push_back("index.html");
   summary["files"] = listed;
   WriteSummary(summary);
@@ -202,6 +208,11 @@ void ResultsWriter::WriteIndex(const std::string& notes_html) {
       s << "<figure><img src=\"" << HtmlEscape(figures_[i]) << "\" alt=\"" << HtmlEscape(captions_[i])
         << "\"><figcaption>" << HtmlEscape(captions_[i]) << "</figcaption></figure>\n";
   }
+  // An animation's data and player (swarm_animation.h), loaded as plain scripts (works from file://).
+  if (std::find(attachments_.begin(), attachments_.end(), "swarm_data.js") != attachments_.end() &&
+      std::find(attachments_.begin(), attachments_.end(), "swarm_player.js") != attachments_.end())
+    s << "<h2>Animation</h2>\n<div class=\"concord-swarm\"></div>\n<script src=\"swarm_data.js\"></script>\n"
+         "<script src=\"swarm_player.js\"></script>\n";
   if (!csv_files_.empty()) {
     s << "<h2>Time series</h2>\n<ul>\n";
     for (const auto& f : csv_files_) s << "<li><a href=\"" << HtmlEscape(f) << "\">" << HtmlEscape(f) << "</a></li>\n";

@@ -24,6 +24,9 @@ class Recorder {
   virtual void Csv(const std::string& name, const TimeSeriesTable& table, int every = 1) = 0;
   virtual void Figure(const std::string& name, const std::vector<PlotSeries>& series, const PlotOptions& options,
                       const std::string& caption) = 0;
+  // Any other file of the run, e.g. the data and player of an animation
+  // (`name` with its extension; written when figures are wanted).
+  virtual void Text(const std::string& name, const std::string& text) = 0;
   // Closes the run: the summary gets its "files" list and is kept (written).
   virtual void Finish(nlohmann::json& summary, const std::string& text) = 0;
   // What was recorded, relative to the run's folder.
@@ -38,6 +41,7 @@ class FolderRecorder final : public Recorder {
   void Csv(const std::string& name, const TimeSeriesTable& table, int every) override;
   void Figure(const std::string& name, const std::vector<PlotSeries>& series, const PlotOptions& options,
               const std::string& caption) override;
+  void Text(const std::string& name, const std::string& text) override;
   void Finish(nlohmann::json& summary, const std::string& text) override;
   std::vector<std::string> files() const override { return files_; }
   const std::filesystem::path& dir() const { return writer_.dir(); }
@@ -56,11 +60,13 @@ class MemoryRecorder final : public Recorder {
   void Csv(const std::string& name, const TimeSeriesTable& table, int every) override;
   void Figure(const std::string& name, const std::vector<PlotSeries>& series, const PlotOptions& options,
               const std::string& caption) override;
+  void Text(const std::string& name, const std::string& text) override;
   void Finish(nlohmann::json& summary, const std::string& text) override;
   std::vector<std::string> files() const override;
 
   const std::map<std::string, TimeSeriesTable>& tables() const { return tables_; }
   const std::map<std::string, std::vector<PlotSeries>>& figure_series() const { return figure_series_; }
+  const std::map<std::string, std::string>& texts() const { return texts_; }
   const nlohmann::json& summary() const { return summary_; }
   const std::string& text() const { return text_; }
 
@@ -68,6 +74,7 @@ class MemoryRecorder final : public Recorder {
   bool figures_;
   std::map<std::string, TimeSeriesTable> tables_;
   std::map<std::string, std::vector<PlotSeries>> figure_series_;
+  std::map<std::string, std::string> texts_;
   std::vector<std::string> order_;
   nlohmann::json summary_;
   std::string text_;

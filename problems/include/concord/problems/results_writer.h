@@ -41,25 +41,29 @@ class ResultsWriter {
   // DIR/<name>.svg, listed in index.html with its caption.
   void WriteFigure(const std::string& name, const std::vector<PlotSeries>& series, const PlotOptions& options,
                    const std::string& caption = "");
+  // DIR/<name> (name with its extension): another file of the run, e.g. an
+  // animation's data and player, listed after the figures.
+  void WriteAttachment(const std::string& name, const std::string& text);
   // DIR/summary.json (pretty-printed).
   void WriteSummary(const nlohmann::json& summary);
   // DIR/index.html: title, the summary as a table (nested objects flattened
   // to dotted names), the figures, links to the CSV files. Call last.
   void WriteIndex(const std::string& notes_html = "");
-  // Closes a run: summary["files"] = the CSV files, summary.json, the figures
-  // and index.html (in that order); writes summary.json, then index.html with
+  // Closes a run: summary["files"] = the CSV files, summary.json, the figures,
+  // the attachments and index.html (in that order); writes summary.json, then index.html with
   // `notes_text` (HTML-escaped) as its note; appends the names to *files when
   // given.
   void Finish(nlohmann::json& summary, const std::string& notes_text, std::vector<std::string>* files = nullptr);
 
   const std::vector<std::string>& figures() const { return figures_; }
   const std::vector<std::string>& csv_files() const { return csv_files_; }
+  const std::vector<std::string>& attachments() const { return attachments_; }
 
  private:
   std::filesystem::path dir_;
   std::string title_;
   nlohmann::json summary_;
-  std::vector<std::string> figures_, captions_, csv_files_;
+  std::vector<std::string> figures_, captions_, csv_files_, attachments_;
 };
 
 // HTML-escapes text.
