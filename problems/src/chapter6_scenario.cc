@@ -69,11 +69,15 @@
 #include "concord/online/zbf_qp_controller.h"
 #include "concord/problems/input_error.h"
 #include "concord/problems/scenario.h"
+#include "concord/problems/swarm_animation.h"
 
 namespace concord::problems {
 namespace {
 
 constexpr int kSubsteps = 4;
+constexpr int kLegendRobots = 12;  // more robots than this: a swarm (no per-robot legend)
+constexpr int kPlaneRobots = 100;  // at most this many trajectories in the plane figure
+constexpr long kFrames = 600;      // about this many recorded frames for the figures and the animation
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Ch6Config {
@@ -250,6 +254,7 @@ class Ch6Scenario final : public SampledScenario {
       for (std::size_t o = 0; o < cfg_.zbf.obstacles.size(); ++o)
         barrier_.columns.push_back("h_" + std::to_string(i) + "_obstacle" + std::to_string(o));
     csv_every_ = p_->output.at("csv_every").get<int>();
+    frame_every_ = std::max<long>(1, cfg_.steps / kFrames);
     rk4_ = std::make_unique<models::Rk4Integrator>(4 * n, models::Rk4Options{cfg_.T / kSubsteps, 100'000'000});
     X_.resize(4 * n);
     qp_us_.reserve(cfg_.steps);
@@ -420,7 +425,10 @@ class Ch6Scenario final : public SampledScenario {
   void Write(Recorder& out, const RunRecord&) const override {
     out.Csv("states", states_, 1);
     out.Csv("barrier", barrier_, 1);
-    if (out.figures()) WriteFigures(out);
+    if (out.figures()) {
+      WriteFigures(out);
+      WriteAnimation(out);
+    }
   }
 
  private:
@@ -434,6 +442,13 @@ class Ch6Scenario final : public SampledScenario {
     min_clear_ = std::min(min_clear_, cl);
     min_h_obs_ = std::min(min_h_obs_, ho);
     for (int i = 0; i < n; ++i) max_speed_ = std::max(max_speed_, vel_[i].lpNorm<Eigen::Infinity>());
+    frame_min_clear_ = std::min(frame_min_clear_, cl);
+    if (control_instant && (k % frame_every_ == 0 || k == cfg_.steps)) {
+      frames_.push_back(pos_);
+      frame_t_.push_back(time);
+      frame_clearance_.push_back(frame_min_clear_);
+      frame_min_clear_ = kInf;
+    }
     if (!control_instant || (k % csv_every_ != 0 && k != cfg_.steps)) return;
     std::vector<double> row = {time};
     for (int i = 0; i < n; ++i) {
@@ -449,10 +464,12 @@ class Ch6Scenario final : public SampledScenario {
         brow.push_back(SignedBarrier(pos_[i], vel_[i], ob.centre, Eigen::Vector2d::Zero(), cfg_.alpha[i],
                                      cfg_.zbf.safety_distance_m + ob.radius_m));
     barrier_.AddRow(std::move(brow));
-    trajectory_.push_back(pos_);
   }
 
   void WriteFigures(Recorder& w) const;
+  // swarm_data.js and swarm_player.js (swarm_animation.h): the robots moving,
+  // from the recorded positions, thinned to what the canvas shows.
+  void WriteAnimation(Recorder& w) const;
 
   const Problem* p_ = nullptr;
   Ch6Config cfg_;
@@ -463,7 +480,13 @@ class Ch6Scenario final : public SampledScenario {
   Sampler sampler_;
   std::vector<std::pair<int, int>> pairs_;  // pairs tracked individually (small N)
   TimeSeriesTable states_, barrier_;
-  std::vector<std::vector<Eigen::Vector2d>> trajectory_;  // per CSV row, all positions
+  // Every frame_every_-th control instant (about kFrames over the run, and
+  // the last): all positions, and the smallest clearance over every sample
+  // since the previous frame (figures and the animation; the CSVs keep their rows).
+  std::vector<std::vector<Eigen::Vector2d>> frames_;
+  std::vector<double> frame_t_, frame_clearance_;
+  long frame_every_ = 1;
+  double frame_min_clear_ = kInf;
   std::vector<Eigen::Vector2d> goals_;
   int csv_every_ = 1;
   std::unique_ptr<models::Rk4Integrator> rk4_;
@@ -501,14 +524,35 @@ void Ch6Scenario::WriteFigures(Recorder& w) const {
     }
   }
   {
+    // Planar trajectories on equal axis scales. A swarm (N > 12) has no
+    // per-robot legend: each robot is coloured by its start angle about the
+    // swarm's centre, with its start (ring) and goal (cross) marked; at most
+    // 100 robots are drawn, evenly spread over the numbering.
+    const bool swarm = n > kLegendRobots;
+    const int stride = std::max(1, (n + kPlaneRobots - 1) / kPlaneRobots);
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    for (int i = 0; i < n; ++i) centre += frames_.front()[i] / n;
     std::vector<PlotSeries> ser;
-    const int shown = std::min(n, 100);
-    for (int i = 0; i < shown; ++i) {
-      PlotSeries s{n <= 10 ? "robot " + std::to_string(i + 1) : "", {}, {}, false};
-      for (const auto& snap : trajectory_) {
+    PlotSeries starts{"start", {}, {}, true}, goals{"goal", {}, {}, true};
+    starts.marker = MarkerShape::kRing;
+    goals.marker = MarkerShape::kCross;
+    goals.colour = starts.colour = swarm ? "#555" : "";
+    int drawn = 0;
+    for (int i = 0; i < n; i += stride, ++drawn) {
+      PlotSeries s{swarm ? "" : "robot " + std::to_string(i + 1), {}, {}, false};
+      for (const auto& snap : frames_) {
         s.x.push_back(snap[i].x());
         s.y.push_back(snap[i].y());
       }
+      if (swarm) {
+        const Eigen::Vector2d d = frames_.front()[i] - centre;
+        s.colour = WheelColour((std::atan2(d.y(), d.x()) + 2 * M_PI) / (2 * M_PI));
+        s.line_width = 0.8;
+      }
+      starts.x.push_back(s.x.front());
+      starts.y.push_back(s.y.front());
+      goals.x.push_back(goals_[i].x());
+      goals.y.push_back(goals_[i].y());
       ser.push_back(std::move(s));
     }
     for (std::size_t o = 0; o < cfg_.zbf.obstacles.size(); ++o) {
@@ -519,16 +563,38 @@ void Ch6Scenario::WriteFigures(Recorder& w) const {
         c.x.push_back(cfg_.zbf.obstacles[o].centre.x() + r * std::cos(a));
         c.y.push_back(cfg_.zbf.obstacles[o].centre.y() + r * std::sin(a));
       }
+      c.colour = "#444";
       ser.push_back(std::move(c));
     }
-    PlotSeries goals{"goals", {}, {}, true};
-    for (const auto& g : goals_) goals.x.push_back(g.x()), goals.y.push_back(g.y());
+    ser.push_back(std::move(starts));
     ser.push_back(std::move(goals));
     PlotOptions o;
-    o.title = "Fig. 6.6: trajectories in the plane" + std::string(n > shown ? " (first 100 robots)" : "");
+    o.title = "Fig. 6.6: trajectories in the plane" +
+              (drawn < n ? " (" + std::to_string(drawn) + " of " + std::to_string(n) + " robots)" : std::string());
     o.x_label = "x (m)";
     o.y_label = "y (m)";
+    o.equal_axes = true;
+    o.width_px = 720;
+    o.height_px = 560;
+    if (swarm) {
+      o.legend_note = "colour: start angle";
+      o.max_points_per_series = 400;
+    }
     w.Figure("fig6_6_plane", ser, o, o.title);
+  }
+  {
+    // The smallest clearance ‖Δp‖ − D_s (minus an obstacle's radius) over
+    // every tracked pair at each recorded instant: below zero is a collision.
+    const std::vector<double>& tb = frame_t_;
+    PlotSeries clearance{"min clearance", tb, frame_clearance_, false};
+    PlotSeries zero{"D_s reached (0)", {tb.front(), tb.back()}, {0.0, 0.0}, false};
+    zero.colour = "#d62728";
+    zero.line_width = 1.0;
+    clearance.colour = "#1f77b4";
+    PlotOptions o;
+    o.title = "Minimum clearance over time (N = " + std::to_string(n) + ")";
+    o.y_label = "min ‖p_i − p_j‖ − D_s (m)";
+    w.Figure("min_clearance", {clearance, zero}, o, o.title);
   }
   {
     std::vector<PlotSeries> ser;
@@ -541,6 +607,22 @@ void Ch6Scenario::WriteFigures(Recorder& w) const {
     o.y_label = "h";
     w.Figure("fig6_7_barrier", ser, o, o.title);
   }
+}
+
+void Ch6Scenario::WriteAnimation(Recorder& w) const {
+  if (frames_.empty()) return;
+  SwarmTrack track;
+  track.title = p_->name;
+  track.t_s = frame_t_;
+  track.positions = frames_;
+  track.goals = goals_;
+  for (const auto& ob : cfg_.zbf.obstacles) {
+    track.obstacle_centres.push_back(ob.centre);
+    track.obstacle_radii_m.push_back(ob.radius_m);
+  }
+  track.robot_radius_m = 0.5 * cfg_.zbf.safety_distance_m;
+  w.Text("swarm_data.js", SwarmDataScript(track));
+  w.Text("swarm_player.js", SwarmPlayerScript());
 }
 
 std::string Ch6Text(const nlohmann::json& s) {
@@ -564,6 +646,19 @@ const bool kRegistered = RegisterScenario([] {
   k.report_metrics = {"status",          "min_barrier",          "min_clearance", "qp_infeasible_steps",
                       "fallback_steps",  "final_tracking_error", "arrived",       "num_agents",
                       "qp_time_us_mean", "qp_time_us_p99"};
+  k.report_key_numbers = {
+      {"K, the LQR consensus gain", "(6.27)", "simulation.K", false},
+      {"c, the coupling gain", "(6.3)", "simulation.c", false},
+      {"smallest barrier h_ij", "(6.15)", "simulation.min_barrier", true},
+      {"smallest clearance ‖Δp‖ − D_s, m", "", "simulation.min_clearance", true},
+      {"robots arrived", "", "simulation.arrived", true},
+      {"of", "", "simulation.num_agents", false},
+      {"final tracking error, m", "", "simulation.final_tracking_error", false},
+      {"corrected neighbour radius, m", "(6.23)", "simulation.corrected_6_23_radius_m", false},
+      {"control steps with an infeasible QP", "(6.24)", "simulation.qp_infeasible_steps", false},
+      {"agent-steps on the fallback", "", "simulation.fallback_steps", false},
+      {"mean QP time per robot, µs (a timing)", "", "simulation.qp_time_us_mean", false},
+  };
   return k;
 }());
 
