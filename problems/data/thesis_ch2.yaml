@@ -84,10 +84,14 @@ thesis_claims:
     premises:
       - {path: design.lmi_2_19.status, word: feasible, refuted_by: [infeasible]}
     evidence: [design.data.epsilon, design.data.tau_max, design.data.lambdas, design.lmi_2_19.sdp.status,
-               design.lmi_2_19.sdp.infeasibility_certificate, design.lmi_2_19.sdp.message]
+               design.lmi_2_19.sdp.infeasibility_certificate, design.lmi_2_19.sdp.message,
+               design.selected.condition, design.selected.epsilon, design.selected.tau_max, design.selected.gamma,
+               design.selected.certificate.passed]
     note: >-
       An infeasible (2.19) has no gamma at all. The infeasibility is the SDP's phase I certificate
       (a dual matrix X with tr X = 1); CSDP finds the same on this data (tests/design/data/theorem_2_1_reference.py).
+      What is certified instead is the design.selected entry: the largest epsilon at which a gain is certified, its gamma,
+      and its re-checked certificate.
   - id: gain_2_19
     section: "2.4"
     equation: "(2.19)"

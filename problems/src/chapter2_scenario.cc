@@ -589,6 +589,24 @@ const bool kRegistered = RegisterScenario([] {
                       "total_events",
                       "periodic.final_scaled_disagreement",
                       "gain.gamma"};
+  k.report_key_numbers = {
+      {"K, the gain the run used", "(2.28)", "simulation.gain.K", false},
+      {"Ψ, its certificate's matrix", "(2.19)", "simulation.gain.Psi", false},
+      {"γ certified for it", "(2.19)", "simulation.gain.gamma", true},
+      {"ε of the run's trigger", "(2.10)", "simulation.epsilon", true},
+      {"ε the design certified", "Theorem 2.1", "simulation.gain.design_epsilon", false},
+      {"τ_M the design certified", "Theorem 2.1", "simulation.gain.design_tau_max", false},
+      {"the run is certified", "", "simulation.certified", false},
+      {"(2.19) at the printed ε, τ_M", "(2.19)", "design.lmi_2_19.status", true},
+      {"largest certified ε at the printed τ_M", "Theorem 2.1", "design.epsilon_max.epsilon", false},
+      {"transmissions / (N · steps)", "(2.10)", "simulation.transmission_ratio", true},
+      {"events per agent", "(2.10)", "simulation.events_per_agent", false},
+      {"final scaled disagreement max ‖x_i/α_i − x_j/α_j‖∞", "", "simulation.final_scaled_disagreement", false},
+      {"the same, periodic transmission", "", "simulation.periodic.final_scaled_disagreement", false},
+      {"the printed K's spectral radii ρ(A − λBK)", "Section 2.4", "design.thesis.spectral_radius_A_minus_lambda_BK",
+       false},
+      {"for λ =", "", "design.thesis.lambdas", false},
+  };
   k.report_notes = Ch2ReportNotes;
   k.report_figures = Ch2FrontFigures;
   return k;

@@ -386,6 +386,14 @@ const bool kRegistered = RegisterScenario([] {
                       "min_inter_event_time_s",
                       "all_signals_finite",
                       "hysteresis_assumption_holds"};
+  k.report_key_numbers = {
+      {"final output disagreement", "", "simulation.final_output_disagreement", true},
+      {"initial output disagreement", "", "simulation.initial_output_disagreement", false},
+      {"events per agent", "(3.29)", "simulation.events_per_agent", false},
+      {"events / periodic updates", "(3.29)", "simulation.update_ratio", true},
+      {"shortest inter-event time, s", "Section 3.4", "simulation.min_inter_event_time_s", true},
+      {"c_i > H_i per agent", "(3.2)", "simulation.hysteresis_c_greater_than_H", false},
+  };
   return k;
 }());
 

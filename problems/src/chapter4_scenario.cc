@@ -673,6 +673,14 @@ const bool kRegistered = RegisterScenario([] {
   };
   k.report_metrics = {"status",        "t_reached_s", "min_constraint_margin", "tracking_rms_last_20pct",
                       "max_abs_input", "finite",      "failure.time_s",        "failure.reason"};
+  k.report_key_numbers = {
+      {"how the run ended", "", "simulation.status", true},
+      {"smallest constraint margin", "(4.2)", "simulation.min_constraint_margin", true},
+      {"tracking RMS, last 20 %", "", "simulation.tracking_rms_last_20pct", true},
+      {"largest |u|", "", "simulation.max_abs_input", false},
+      {"largest actuator output", "", "simulation.max_abs_actuator_output", false},
+      {"time reached, s", "", "simulation.t_reached_s", false},
+  };
   k.nominal_name = "with_faults";
   k.nominal_caption = "With the faults of the file";
   k.variants = [](const Problem&) {

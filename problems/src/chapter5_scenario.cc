@@ -679,6 +679,15 @@ const bool kRegistered = RegisterScenario([] {
   k.definite = [](const nlohmann::json& s) { return s.at("completed").get<bool>() && s.at("finite").get<bool>(); };
   k.report_metrics = {"status", "min_constraint_margin", "tracking_rms_last_20pct", "max_abs_input",
                       "finite", "rbf_max_term"};
+  k.report_key_numbers = {
+      {"how the run ended", "", "simulation.status", false},
+      {"smallest constraint margin", "(5.32)", "simulation.min_constraint_margin", true},
+      {"tracking RMS, last 20 %", "", "simulation.tracking_rms_last_20pct", true},
+      {"largest |u|", "", "simulation.max_abs_input", false},
+      {"control directions (gain signs)", "", "simulation.gain_signs", false},
+      {"final Nussbaum arguments ζ", "(5.13)", "simulation.final_zeta", false},
+      {"largest RBF term", "", "simulation.rbf_max_term", false},
+  };
   // Case 1 as given is nominal: the report runs the flipped-sign variant (agent 1) beside it.
   k.variants = [](const Problem& p) {
     bool any_flipped = false;

@@ -15,7 +15,10 @@
 #include "concord/problems/problem_loader.h"
 #include "concord/problems/progress_reporter.h"
 #include "concord/problems/results_writer.h"
+#include "concord/problems/scenario.h"
+#include "concord/problems/scenario_page.h"
 #include "concord/problems/scenario_registry.h"
+#include "concord/problems/thesis_claim.h"
 
 #ifndef CONCORD_SOURCE_DIR
 #define CONCORD_SOURCE_DIR ""
@@ -129,20 +132,34 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
   ReproduceResult result;
   const fs::path problems_dir = options.problems_dir.empty() ? DefaultProblemsDir() : options.problems_dir;
   const std::vector<fs::path> files = ScenarioFiles(problems_dir);
+  // --only names file stems, repeated or comma-separated; an unknown one is bad input.
+  std::vector<std::string> only;
+  for (const std::string& o : options.only) {
+    std::stringstream list(o);
+    for (std::string name; std::getline(list, name, ',');)
+      if (!name.empty()) only.push_back(name);
+  }
+  for (const std::string& name : only) {
+    const bool known =
+        std::any_of(files.begin(), files.end(), [&](const fs::path& f) { return f.stem().string() == name; });
+    if (!known) {
+      std::string names;
+      for (const fs::path& f : files) names += (names.empty() ? "" : ", ") + f.stem().string();
+      throw InputError::At("--only", "--only " + name + ": no scenario of that name in " + problems_dir.string() +
+                                         " (known: " + names + ")");
+    }
+  }
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec || !fs::is_directory(options.out_dir))
     throw std::runtime_error("cannot create output folder '" + options.out_dir.string() + "'");
 
   nlohmann::json scenarios = nlohmann::json::array();
-  std::ostringstream overview, body;
-  overview << "<table>\n<tr><th>scenario</th><th>chapter</th><th>controller</th><th>agents</th><th>graph</th>"
-              "<th>sections</th></tr>\n";
+  std::vector<IndexRow> rows;
   bool all_ok = true;
   for (const fs::path& file : files) {
     const std::string stem = file.stem().string();
-    if (!options.only.empty() && std::find(options.only.begin(), options.only.end(), stem) == options.only.end())
-      continue;
+    if (!only.empty() && std::find(only.begin(), only.end(), stem) == only.end()) continue;
     ++result.scenarios;
     nlohmann::json sj = {{"file", file.filename().string()}};
     if (InterruptRequested()) {
@@ -152,7 +169,11 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
       sj["status"] = "interrupted";
       sj["error"] = "not run: interrupted (SIGINT)";
       scenarios.push_back(sj);
-      overview << "<tr><td>" << HtmlEscape(stem) << "</td><td colspan=\"5\">not run: interrupted</td></tr>\n";
+      IndexRow row;
+      row.name = stem;
+      row.verdict = "interrupted";
+      row.run = "not run: interrupted (SIGINT)";
+      rows.push_back(row);
       continue;
     }
     Problem problem;
@@ -176,8 +197,11 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
       sj["status"] = "invalid";
       sj["error"] = e.what();
       scenarios.push_back(sj);
-      overview << "<tr><td>" << HtmlEscape(stem) << "</td><td colspan=\"5\">invalid: " << HtmlEscape(e.what())
-               << "</td></tr>\n";
+      IndexRow row;
+      row.name = stem;
+      row.verdict = "invalid";
+      row.run = std::string("invalid: ") + e.what();
+      rows.push_back(row);
       continue;
     }
     ++result.loaded;
@@ -243,6 +267,11 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
         sim.figures = SvgFilesIn(req.out_dir, "simulation/");
         if (fs::exists(req.out_dir / "index.html")) sim.links.push_back("simulation/index.html");
         if (fs::exists(req.out_dir / "summary.json")) sim.links.push_back("simulation/summary.json");
+        if (out.summary.contains("files") && out.summary["files"].is_array())
+          for (const auto& f : out.summary["files"]) {
+            const std::string name = f.is_string() ? f.get<std::string>() : std::string();
+            if (name.ends_with(".csv") || name.ends_with(".js")) sim.links.push_back("simulation/" + name);
+          }
       });
       if (options.progress) options.progress->End();
     } else {
@@ -278,7 +307,7 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
     }
 
     nlohmann::json sections = nlohmann::json::array();
-    std::string section_cell;
+    std::string run_cell;
     for (const SectionRecord& r : records) {
       sections.push_back(ToJson(r));
       if (r.status == "not_implemented") ++result.not_implemented;
@@ -289,46 +318,64 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
           all_ok = false;
         }
       }
-      section_cell += (section_cell.empty() ? "" : "; ") + r.title + ": " +
-                      (r.status == "not_implemented" || r.status == "not_applicable" ? r.message : r.status);
+      if (r.status != "ok" && r.status != "not_applicable")
+        run_cell +=
+            (run_cell.empty() ? "" : "; ") + r.title + ": " + (r.status == "not_implemented" ? r.message : r.status);
     }
     sj["sections"] = sections;
+
+    // The verdicts on the thesis' claims, from the run's numbers.
+    nlohmann::json run = {{"inspect", facts}};
+    if (design.metrics.is_object() && !design.metrics.empty()) run["design"] = design.metrics;
+    if (sim.metrics.is_object() && !sim.metrics.empty()) run["simulation"] = sim.metrics;
+    const std::vector<ClaimVerdict> verdicts = JudgeClaims(ThesisClaimsOf(problem), run);
+    sj["verdict"] = ScenarioVerdictWord(verdicts);
+    sj["claims"] = nlohmann::json::array();
+    for (const ClaimVerdict& v : verdicts) sj["claims"].push_back(v.ToJson());
     scenarios.push_back(sj);
 
-    const auto& checks = facts["checks"];
-    std::string graph =
-        facts["graph_kind"].get<std::string>() + (facts["directed"].get<bool>() ? ", directed" : ", undirected");
-    if (checks["spanning_tree_from_leader"].get<bool>())
-      graph += ", spanning tree from leader";
-    else if (checks["strongly_connected"].get<bool>())
-      graph += ", strongly connected";
-    overview << "<tr><td><a href=\"#" << HtmlEscape(problem.name) << "\">" << HtmlEscape(problem.name)
-             << "</a></td><td>" << problem.chapter << "</td><td>" << HtmlEscape(problem.controller_kind) << "</td><td>"
-             << problem.num_agents() << "</td><td>" << HtmlEscape(graph) << "</td><td>" << HtmlEscape(section_cell)
-             << "</td></tr>\n";
-
-    body << "<h2 id=\"" << HtmlEscape(problem.name) << "\">" << HtmlEscape(problem.name) << "</h2>\n<p>"
-         << HtmlEscape(problem.description) << "</p>\n<p>File <code>" << HtmlEscape(file.filename().string())
-         << "</code>; " << problem.num_agents() << " agents (" << HtmlEscape(problem.model_kind) << ", state "
-         << problem.state_dim << ", input " << problem.input_dim << "); " << problem.time.steps << " steps of "
-         << problem.time.step_s << " s.</p>\n";
-    nlohmann::json eig = {{"laplacian_eigenvalues", facts["laplacian_eigenvalues"]}, {"checks", checks}};
+    const ScenarioKind* scenario_kind = FindScenario(problem.controller_kind);
+    ScenarioPage page;
+    page.name = problem.name;
+    page.title = "Chapter " + std::to_string(problem.chapter) + ": " +
+                 (scenario_kind != nullptr ? scenario_kind->report_title : problem.controller_kind);
+    page.description = problem.description;
+    std::ostringstream facts_line;
+    facts_line << "File " << file.filename().string() << "; " << problem.num_agents() << " agents ("
+               << problem.model_kind << ", state " << problem.state_dim << ", input " << problem.input_dim << "); "
+               << problem.time.steps << " steps of " << problem.time.step_s << " s (" << problem.time.horizon_s
+               << " s); controller " << problem.controller_kind << ".";
+    page.facts = facts_line.str();
+    page.verdicts = verdicts;
+    IndexRow row;
+    if (scenario_kind != nullptr)
+      for (const KeyNumber& k : scenario_kind->report_key_numbers) {
+        const nlohmann::json* v = FindAtPath(run, k.path);
+        if (v == nullptr) continue;  // a section that did not run, or an objective without it
+        page.key_numbers.emplace_back(k, *v);
+        if (k.headline) row.headline.emplace_back(k, *v);
+      }
+    for (const SectionRecord& r : records)
+      page.sections.push_back({r.title, r.status, r.message, r.html, r.metrics, r.figures, r.links});
+    for (const std::string& f : sim.links)
+      if (f.ends_with("swarm_data.js")) page.animations.push_back(f);
+    nlohmann::json graph_facts = {{"laplacian_eigenvalues", facts["laplacian_eigenvalues"]},
+                                  {"checks", facts["checks"]}};
     if (facts.contains("pinned_laplacian_eigenvalues"))
-      eig["pinned_laplacian_eigenvalues"] = facts["pinned_laplacian_eigenvalues"];
-    body << "<h3>Graph</h3>\n" << JsonToHtmlTable(eig);
-    for (const SectionRecord& r : records) {
-      body << "<h3>" << HtmlEscape(r.title) << " — " << HtmlEscape(r.status) << "</h3>\n";
-      if (!r.message.empty()) body << "<pre>" << HtmlEscape(r.message) << "</pre>\n";
-      if (!r.html.empty()) body << r.html << "\n";
-      if (r.metrics.is_object() && !r.metrics.empty()) body << JsonToHtmlTable(r.metrics);
-      for (const std::string& l : r.links)
-        body << "<p><a href=\"" << HtmlEscape(problem.name + "/" + l) << "\">" << HtmlEscape(l) << "</a></p>\n";
-      for (const std::string& f : r.figures)
-        body << "<figure><img src=\"" << HtmlEscape(problem.name + "/" + f) << "\" alt=\"" << HtmlEscape(f)
-             << "\"><figcaption>" << HtmlEscape(f) << "</figcaption></figure>\n";
-    }
+      graph_facts["pinned_laplacian_eigenvalues"] = facts["pinned_laplacian_eigenvalues"];
+    page.graph = graph_facts;
+    io::WriteFileAtomically(scenario_dir / "index.html", RenderScenarioPage(page));
+
+    row.name = problem.name;
+    row.link = problem.name + "/index.html";
+    row.chapter = problem.chapter;
+    row.method = scenario_kind != nullptr ? scenario_kind->report_title : problem.controller_kind;
+    row.agents = problem.num_agents();
+    row.verdict = ScenarioVerdictWord(verdicts);
+    row.verdicts = verdicts;
+    row.run = run_cell.empty() ? "ok" : run_cell;
+    rows.push_back(row);
   }
-  overview << "</table>\n";
 
   result.interrupted = result.interrupted || InterruptRequested();
   result.exit_code = all_ok && !result.interrupted ? 0 : 1;
@@ -342,16 +389,8 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
                       {"sections_failed", result.sections_failed},
                       {"not_implemented", result.not_implemented}}}};
   io::WriteFileAtomically(options.out_dir / "summary.json", result.summary.dump(2) + "\n");
-  std::ostringstream html;
-  html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Concord reproduce</title>\n"
-       << "<style>body{font-family:sans-serif;max-width:1200px;margin:1em auto}table{border-collapse:collapse}"
-          "td,th{border:1px solid #ccc;padding:2px 8px;text-align:left;vertical-align:top}"
-          "figure{display:inline-block;margin:8px}pre{white-space:pre-wrap}</style></head><body>\n"
-       << "<h1>Concord — thesis scenarios</h1>\n<p>" << HtmlEscape(result.Summary()) << ". Scenarios from <code>"
-       << HtmlEscape(problems_dir.string())
-       << "</code>. Machine-readable: <a href=\"summary.json\">summary.json</a>.</p>\n"
-       << overview.str() << body.str() << "</body></html>\n";
-  io::WriteFileAtomically(options.out_dir / "index.html", html.str());
+  io::WriteFileAtomically(options.out_dir / "index.html",
+                          RenderIndexPage(rows, result.Summary(), problems_dir.string()));
   return result;
 }
 

@@ -26,6 +26,7 @@
 #include "concord/models/run_status.h"
 #include "concord/problems/problem.h"
 #include "concord/problems/recorder.h"
+#include "concord/problems/report_value.h"
 
 namespace concord::problems {
 
@@ -125,6 +126,9 @@ struct ScenarioKind {
   // caption (used as a prefix when variants run), the variants, and an
   // optional paragraph (HTML) before the runs.
   std::vector<std::string> report_metrics;
+  // The numbers a scenario page shows first, formatted (report_value.h),
+  // with their names and equations; paths into {design, simulation, inspect}.
+  std::vector<KeyNumber> report_key_numbers;
   std::string nominal_name = "nominal";
   std::string nominal_caption = "As given";
   std::function<std::vector<ScenarioVariant>(const Problem&)> variants;
