@@ -232,6 +232,19 @@ if(CONCORD_BUILD_TESTS)
              "-DSANITIZER_FLAGS=${install_test_sanitizer_flags}"
              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/RunInstallTest.cmake)
   set_tests_properties(install.consumer_project PROPERTIES TIMEOUT 900)
+
+  # tests/browser: a short `concord reproduce`, every page opened in headless
+  # Chromium (Debian's chromium, chromium-driver, python3-selenium; scripts/setup
+  # installs them) from file://; screenshots kept in the build tree.
+  # `ctest -L browser` runs it alone, `ctest -LE browser` everything else.
+  find_program(CONCORD_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT CONCORD_SYSTEM_PYTHON3)
+    set(CONCORD_SYSTEM_PYTHON3 python3)
+  endif()
+  add_test(NAME browser.report_pages
+           COMMAND ${CONCORD_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/browser/report_pages.py
+                   --concord $<TARGET_FILE:concord> --out ${CMAKE_CURRENT_BINARY_DIR}/browser_report)
+  set_tests_properties(browser.report_pages PROPERTIES LABELS browser TIMEOUT 300 RUN_SERIAL TRUE)
 endif()
 
 # ---- fuzzing ---------------------------------------------------------------

@@ -48,6 +48,13 @@ std::string ValueText(const nlohmann::json& v) {
     }
     return out + "]";
   }
+  if (IsMatrix(v)) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& row : v)
+      for (const auto& e : row) lo = std::min(lo, e.get<double>()), hi = std::max(hi, e.get<double>());
+    return std::to_string(v.size()) + "×" + std::to_string(v.front().size()) + " matrix, entries from " +
+           NumberText(lo) + " to " + NumberText(hi);
+  }
   if (IsNumberList(v)) {
     if (v.size() <= kShortList) {
       std::string out = "[";

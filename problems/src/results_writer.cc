@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "concord/io/atomic_file.h"
+#include "concord/problems/report_value.h"
 
 namespace concord::problems {
 
@@ -90,28 +91,6 @@ std::string BriefValueText(const nlohmann::json& v) {
 
 namespace {
 
-std::string ValueText(const nlohmann::json& v) {
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_number_float()) {
-    std::ostringstream s;
-    s << std::setprecision(6) << v.get<double>();
-    return s.str();
-  }
-  if (v.is_array()) {
-    bool scalars = v.size() <= 12;
-    for (const auto& e : v) scalars = scalars && !e.is_structured();
-    if (!scalars) {
-      std::string summary = "[";
-      summary.append(std::to_string(v.size())).append(" entries]");
-      return summary;
-    }
-    std::string out = "[";
-    for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + ValueText(v[i]);
-    return out + "]";
-  }
-  return v.dump();
-}
-
 void Flatten(const nlohmann::json& obj, const std::string& prefix,
              std::vector<std::pair<std::string, std::string>>& out) {
   for (auto it = obj.begin(); it != obj.end(); ++it) {
@@ -119,7 +98,7 @@ void Flatten(const nlohmann::json& obj, const std::string& prefix,
     if (it->is_object()) {
       Flatten(*it, name, out);
     } else {
-      out.emplace_back(name, ValueText(*it));
+      out.emplace_back(name, ValueHtml(*it));
     }
   }
 }
@@ -134,7 +113,7 @@ std::string JsonToHtmlTable(const nlohmann::json& object) {
   if (object.is_object()) Flatten(object, "", rows);
   std::ostringstream s;
   s << "<table>\n<tr><th>metric</th><th>value</th></tr>\n";
-  for (const auto& [k, v] : rows) s << "<tr><td>" << HtmlEscape(k) << "</td><td>" << HtmlEscape(v) << "</td></tr>\n";
+  for (const auto& [k, v] : rows) s << "<tr><td>" << HtmlEscape(k) << "</td><td>" << v << "</td></tr>\n";
   s << "</table>\n";
   return s.str();
 }

@@ -249,7 +249,9 @@ std::string RenderSvgPlot(const std::vector<PlotSeries>& given, const PlotOption
     if (series[k].label.empty()) continue;
     const double ly = top + 10 + 18.0 * row++;
     const std::string colour = series[k].colour.empty() ? kColours[k % 10] : series[k].colour;
-    if (series[k].markers) {
+    if (series[k].markers && series[k].marker == MarkerShape::kDot) {
+      s << "<rect x=\"" << lx + 8 << "\" y=\"" << ly - 3 << "\" width=\"6\" height=\"6\" fill=\"" << colour << "\"/>";
+    } else if (series[k].markers) {
       s << "<g fill=\"" << colour << "\">";
       Marker(s, series[k].marker, lx + 11, ly, colour);
       s << "</g>";

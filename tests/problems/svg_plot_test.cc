@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -99,6 +100,80 @@ TEST(SvgPlot, MarkersAndEscaping) {
   EXPECT_TRUE(WellFormed(svg));
   EXPECT_EQ(Count(svg, "<circle"), 3);
   EXPECT_NE(svg.find("events &lt;agent 1&gt; &amp; more"), std::string::npos);
+}
+
+// The x and y pixel lengths of one unit, from the first and last ticks' labels and positions.
+double PixelsPerUnit(const std::string& svg, const std::string& group, const char* coordinate) {
+  const size_t g = svg.find("<g class=\"" + group + "\">");
+  const size_t end = svg.find("</g>", g);
+  const std::regex tick(
+      std::string("<text ") +
+      (coordinate[0] == 'x' ? "x=\"([-0-9.e]+)\" y=\"[-0-9.e]+\"" : "x=\"[-0-9.e]+\" y=\"([-0-9.e]+)\"") +
+      "[^>]*>([-0-9.e]+)</text>");
+  std::vector<std::pair<double, double>> ticks;  // (pixel, value)
+  const std::string part = svg.substr(g, end - g);
+  for (auto it = std::sregex_iterator(part.begin(), part.end(), tick); it != std::sregex_iterator(); ++it)
+    ticks.emplace_back(std::stod((*it)[1]), std::stod((*it)[2]));
+  if (ticks.size() < 2) return 0.0;
+  return std::abs((ticks.back().first - ticks.front().first) / (ticks.back().second - ticks.front().second));
+}
+
+// A circle of radius 4 on a wide picture: equal axes give one unit the same
+// length on both axes (the y label positions are shifted by 4 px, which
+// cancels in the difference), so the circle is drawn as a circle.
+TEST(SvgPlot, EqualAxesDrawCirclesAsCircles) {
+  PlotSeries circle;
+  circle.label = "circle";
+  for (int k = 0; k <= 100; ++k) {
+    circle.x.push_back(4 * std::cos(2 * M_PI * k / 100));
+    circle.y.push_back(4 * std::sin(2 * M_PI * k / 100));
+  }
+  PlotOptions o;
+  o.width_px = 900;
+  o.height_px = 400;
+  const std::string plain = RenderSvgPlot({circle}, o);
+  o.equal_axes = true;
+  const std::string equal = RenderSvgPlot({circle}, o);
+  EXPECT_TRUE(WellFormed(equal));
+  const double px = PixelsPerUnit(equal, "xticks", "x"), py = PixelsPerUnit(equal, "yticks", "y");
+  ASSERT_GT(px, 0);
+  EXPECT_NEAR(px / py, 1.0, 1e-3);
+  EXPECT_GT(PixelsPerUnit(plain, "xticks", "x") / PixelsPerUnit(plain, "yticks", "y"), 1.5);  // an ellipse
+}
+
+// A long series is thinned to about max_points_per_series, keeping its ends
+// and its extremes; a marker series never is.
+TEST(SvgPlot, LongSeriesAreThinnedKeepingExtremes) {
+  PlotSeries s;
+  s.label = "long";
+  for (int i = 0; i < 100000; ++i) {
+    s.x.push_back(i);
+    s.y.push_back(i == 71234 ? 50.0 : i == 3 ? -50.0 : std::sin(0.01 * i));
+  }
+  const PlotSeries t = ThinnedForPlot(s, 2000);
+  EXPECT_LE(t.x.size(), 2000u);
+  EXPECT_GE(t.x.size(), 1000u);
+  EXPECT_EQ(t.x.front(), 0.0);
+  EXPECT_EQ(t.x.back(), 99999.0);
+  EXPECT_EQ(*std::max_element(t.y.begin(), t.y.end()), 50.0);
+  EXPECT_EQ(*std::min_element(t.y.begin(), t.y.end()), -50.0);
+  EXPECT_TRUE(std::is_sorted(t.x.begin(), t.x.end()));
+  PlotOptions o;
+  const std::string svg = RenderSvgPlot({s}, o);
+  EXPECT_LT(svg.size(), 60000u);  // not the 100000 points
+  s.markers = true;
+  EXPECT_EQ(ThinnedForPlot(s, 2000).x.size(), s.x.size());
+}
+
+// Series without a label get no legend entry (a swarm's robots).
+TEST(SvgPlot, UnlabelledSeriesHaveNoLegendEntry) {
+  std::vector<PlotSeries> robots(50);
+  for (auto& r : robots) r.x = {0, 1}, r.y = {0, 1};
+  robots[0].label = "the only label";
+  const std::string svg = RenderSvgPlot(robots, PlotOptions{});
+  const size_t legend = svg.find("<g class=\"legend\">");
+  ASSERT_NE(legend, std::string::npos);
+  EXPECT_EQ(Count(svg.substr(legend), "<text"), 1);
 }
 
 TEST(SvgPlot, NiceTicks) {

@@ -73,7 +73,8 @@ std::string HtmlEscape(const std::string& text);
 // numbers to 4 significant digits, strings unquoted, anything else as JSON.
 std::string BriefValueText(const nlohmann::json& v);
 // A flat name → value table of a JSON object (nested objects as dotted
-// names, arrays of ≤ 12 scalars inline, longer arrays summarised).
+// names; values as report_value.h ValueHtml shows them: matrices as
+// matrices, long lists summarised).
 std::string JsonToHtmlTable(const nlohmann::json& object);
 
 }  // namespace concord::problems

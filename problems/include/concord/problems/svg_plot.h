@@ -42,7 +42,7 @@ struct PlotOptions {
   // bucket's first, minimum, maximum and last point, in order); 0: never.
   int max_points_per_series = 2000;
   // A note written under the legend (e.g. "colour: start angle").
-  std::string legend_note;
+  std::string legend_note = {};
 };
 
 // The points of a line series a plot draws (ThinnedForPlot keeps both ends
