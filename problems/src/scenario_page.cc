@@ -125,8 +125,9 @@ std::string RenderScenarioPage(const ScenarioPage& page) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << E(page.name) << " — Concord</title>\n"
     << ReportStyle() << "</head><body>\n";
-  h << "<p><a href=\"../index.html\">← all scenarios</a></p>\n<h1>" << E(page.name) << "</h1>\n<p><b>" << E(page.title)
-    << "</b></p>\n";
+  // The top page is one folder up in the results folder (DIR/index.html).
+  h << "<p><a href=\"../"
+    << "index.html\">← all scenarios</a></p>\n<h1>" << E(page.name) << "</h1>\n<p><b>" << E(page.title) << "</b></p>\n";
   if (!page.description.empty()) h << "<p>" << E(page.description) << "</p>\n";
   if (!page.facts.empty()) h << "<p><small>" << E(page.facts) << "</small></p>\n";
 
@@ -148,12 +149,21 @@ std::string RenderScenarioPage(const ScenarioPage& page) {
       << "\"></script>\n<script src=\"" << E(player) << "\"></script>\n";
     ++figures;
   }
-  for (const PageSection& s : page.sections)
+  // Grouped by run (the simulation as given, then each variant's folder).
+  for (const PageSection& s : page.sections) {
+    std::string group = "\x01";
     for (const std::string& f : s.figures) {
+      const std::string dir = Directory(f);
+      if (dir != group) {
+        group = dir;
+        h << "<h3 class=\"figures\">" << E(s.title) << (dir.empty() ? "" : " — " + E(dir.substr(0, dir.size() - 1)))
+          << "</h3>\n";
+      }
       h << "<figure><a href=\"" << E(f) << "\"><img src=\"" << E(f) << "\" alt=\"" << E(FileName(f))
-        << "\" loading=\"lazy\"></a><figcaption>" << E(FileName(f)) << "</figcaption></figure>\n";
+        << "\" loading=\"lazy\"></a><figcaption>" << E(f) << "</figcaption></figure>\n";
       ++figures;
     }
+  }
   if (figures == 0) h << "<p>No figures (output.figures: false, or the run wrote none).</p>\n";
 
   if (!page.key_numbers.empty()) h << "<h2 id=\"numbers\">Key numbers</h2>\n" << KeyNumberTable(page.key_numbers);

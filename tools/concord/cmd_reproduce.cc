@@ -1,4 +1,4 @@
-// concord reproduce [--out DIR] [--problems DIR] [--only NAME]… [--json] [--set …]:
+// concord reproduce [--out DIR] [--problems DIR] [--only NAME[,NAME…]]… [--json] [--set …]:
 // every shipped scenario — load, validate, inspect, then every registered
 // design / simulation / report section — into DIR/index.html and
 // DIR/summary.json (problems/reproduce.h).
@@ -30,7 +30,7 @@ const bool kRegistered = RegisterCommand(
        sub->add_option(
            "--problems", args->problems,
            "scenario folder (default: installed share/concord/problems, else the source tree's problems/data)");
-       sub->add_option("--only", args->only, "run only the scenario with this file stem (repeatable)");
+       sub->add_option("--only", args->only, "run only these scenarios (file stems; repeatable or comma-separated; an unknown name is bad input)");
        return std::function<int()>([args, &common]() -> int {
          problems::InstallInterruptHandler();  // SIGINT: the report as far as it got, marked interrupted
          problems::ProgressReporter progress = problems::ProgressReporter::Automatic(common.json);

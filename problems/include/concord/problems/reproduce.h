@@ -3,8 +3,10 @@
 // the inspect facts, then every registered section for its controller kind
 // (design, simulation, extra report sections). Kinds with nothing registered
 // are listed as "not implemented yet (issue #N)"; no placeholder results.
-// Writes DIR/index.html (a report: a table per scenario, figures, links)
-// and DIR/summary.json.
+// Writes DIR/index.html (a table of every scenario with its verdict and
+// headline numbers), DIR/<name>/index.html (one page per scenario, opening
+// with the verdicts on its thesis claims: scenario_page.h) and
+// DIR/summary.json.
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -19,7 +21,8 @@ struct ReproduceOptions {
   std::filesystem::path out_dir = "results";  // created when absent
   std::filesystem::path problems_dir;         // "" = DefaultProblemsDir()
   std::vector<std::string> sets;              // --set overrides applied to every scenario
-  std::vector<std::string> only;              // scenario names to run ("" = all)
+  std::vector<std::string> only;              // scenario file stems to run, each possibly "a,b" (empty = all);
+                                              // an unknown name is InputError (exit 2)
   ProgressReporter* progress = nullptr;
 };
 
