@@ -597,7 +597,7 @@ const bool kRegistered = RegisterScenario([] {
       {"ε the design certified", "Theorem 2.1", "simulation.gain.design_epsilon", false},
       {"τ_M the design certified", "Theorem 2.1", "simulation.gain.design_tau_max", false},
       {"the run is certified", "", "simulation.certified", false},
-      {"(2.19) at the printed ε, τ_M", "(2.19)", "design.lmi_2_19.status", true},
+      {"LMI (2.19) at the printed ε, τ_M", "", "design.lmi_2_19.status", true},
       {"largest certified ε at the printed τ_M", "Theorem 2.1", "design.epsilon_max.epsilon", false},
       {"transmissions / (N · steps)", "(2.10)", "simulation.transmission_ratio", true},
       {"events per agent", "(2.10)", "simulation.events_per_agent", false},

@@ -389,6 +389,10 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
                       {"sections_failed", result.sections_failed},
                       {"not_implemented", result.not_implemented}}}};
   io::WriteFileAtomically(options.out_dir / "summary.json", result.summary.dump(2) + "\n");
+  // The top page by chapter (files that did not load first, as chapter 0), then by name.
+  std::stable_sort(rows.begin(), rows.end(), [](const IndexRow& a, const IndexRow& b) {
+    return a.chapter != b.chapter ? a.chapter < b.chapter : a.name < b.name;
+  });
   io::WriteFileAtomically(options.out_dir / "index.html",
                           RenderIndexPage(rows, result.Summary(), problems_dir.string()));
   return result;

@@ -118,7 +118,8 @@ std::string ReportStyle() {
          "ul.evidence{margin:4px 0;padding-left:1.2em;font-size:90%}p.note{font-size:90%;color:#444;margin:4px 0}"
          "figure{display:inline-block;margin:8px;vertical-align:top}figure img{width:560px;max-width:100%}"
          "figcaption{font-size:90%;color:#333}pre{white-space:pre-wrap}details{margin:1em 0}"
-         "summary{cursor:pointer;font-weight:bold}</style>";
+         "summary{cursor:pointer;font-weight:bold}table.scenarios td:nth-child(6){min-width:340px;font-size:92%}"
+         "table.scenarios td:nth-child(3){max-width:220px}</style>";
 }
 
 std::string RenderScenarioPage(const ScenarioPage& page) {
@@ -210,15 +211,16 @@ std::string RenderIndexPage(const std::vector<IndexRow>& rows, const std::string
     if (!r.verdicts.empty()) {
       h << "<br><small>" << E(VerdictCounts(r.verdicts)) << "</small><ul class=\"evidence\">";
       for (const ClaimVerdict& v : r.verdicts)
-        h << "<li>" << E(v.claim.equation.empty() ? v.claim.id : v.claim.equation) << ": "
-          << E(VerdictWord(v.verdict) == "not_comparable" ? "not comparable" : VerdictWord(v.verdict)) << "</li>";
+        h << "<li><a href=\"" << E(r.link) << "#claim-" << E(v.claim.id) << "\">" << E(v.claim.id)
+          << "</a>: " << E(VerdictWord(v.verdict) == "not_comparable" ? "not comparable" : VerdictWord(v.verdict))
+          << "</li>";
       h << "</ul>";
     }
     h << "</td><td>";
     for (const auto& [k, value] : r.headline) {
       h << E(k.label);
-      if (!k.equation.empty()) h << ' ' << E(k.equation);
-      h << " = " << E(ValueText(value)) << "<br>";
+      if (k.equation.rfind("(", 0) == 0) h << ' ' << E(k.equation);  // an equation number, not a section
+      h << " = <b>" << E(ValueText(value)) << "</b><br>";
     }
     h << "</td><td>" << E(r.run) << "</td></tr>\n";
   }
