@@ -88,10 +88,12 @@ thesis_claims:
                design.selected.condition, design.selected.epsilon, design.selected.tau_max, design.selected.gamma,
                design.selected.certificate.passed]
     note: >-
-      An infeasible (2.19) has no gamma at all. The infeasibility is the SDP's phase I certificate
-      (a dual matrix X with tr X = 1); CSDP finds the same on this data (tests/design/data/theorem_2_1_reference.py).
-      What is certified instead is the design.selected entry: the largest epsilon at which a gain is certified, its gamma,
-      and its re-checked certificate.
+      An infeasible (2.19) has no gamma at all. The evidence is the SDP's phase I certificate (a dual matrix X
+      with tr X = 1, re-checked on the lowered SDP in tests/design/theorem_2_1_test.cc); F_0 . X is 0 to the
+      printed digits, so the LMI is at best on the boundary of feasibility. CSDP on the independent formulation
+      (tests/design/data/theorem_2_1_reference.py 0.8 1, non-strict blocks) stops at the edge of dual
+      feasibility (exit 6) near gamma = 79, far from 0.17. What is certified instead is the design.selected
+      entry: the largest epsilon at which a gain is certified, its gamma, and its re-checked certificate.
   - id: gain_2_19
     section: "2.4"
     equation: "(2.19)"
