@@ -12,6 +12,7 @@
 #include "concord/io/atomic_file.h"
 #include "concord/problems/inspect.h"
 #include "concord/problems/interrupt.h"
+#include "concord/problems/plot_explorer.h"
 #include "concord/problems/problem_loader.h"
 #include "concord/problems/progress_reporter.h"
 #include "concord/problems/results_writer.h"
@@ -355,8 +356,13 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
         page.key_numbers.emplace_back(k, *v);
         if (k.headline) row.headline.emplace_back(k, *v);
       }
-    for (const SectionRecord& r : records)
+    for (const SectionRecord& r : records) {
       page.sections.push_back({r.title, r.status, r.message, r.html, r.metrics, r.figures, r.links});
+      for (const std::string& f : r.figures) {
+        const std::string data = f.substr(0, f.size() - std::string(".svg").size()) + ".plot.js";
+        if (f.ends_with(".svg") && fs::exists(scenario_dir / data)) page.plot_data[f] = data;
+      }
+    }
     for (const std::string& f : sim.links)
       if (f.ends_with("swarm_data.js")) page.animations.push_back(f);
     nlohmann::json graph_facts = {{"laplacian_eigenvalues", facts["laplacian_eigenvalues"]},
@@ -389,6 +395,7 @@ ReproduceResult RunReproduce(const ReproduceOptions& options) {
                       {"sections_failed", result.sections_failed},
                       {"not_implemented", result.not_implemented}}}};
   io::WriteFileAtomically(options.out_dir / "summary.json", result.summary.dump(2) + "\n");
+  io::WriteFileAtomically(options.out_dir / "plot_explorer.js", PlotExplorerScript());
   // The top page by chapter (files that did not load first, as chapter 0), then by name.
   std::stable_sort(rows.begin(), rows.end(), [](const IndexRow& a, const IndexRow& b) {
     return a.chapter != b.chapter ? a.chapter < b.chapter : a.name < b.name;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "concord/io/atomic_file.h"
+#include "concord/problems/plot_explorer.h"
 #include "concord/problems/report_value.h"
 
 namespace concord::problems {
@@ -143,6 +144,9 @@ void ResultsWriter::WriteFigure(const std::string& name, const std::vector<PlotS
                                 const PlotOptions& options, const std::string& caption) {
   WriteSvgPlot((dir_ / (name + ".svg")).string(), series, options);
   figures_.push_back(name + ".svg");
+  // A time series (not a planar figure) can be zoomed on the report's pages:
+  // its thinned data beside it (plot_explorer.h).
+  if (!options.equal_axes) WriteAttachment(name + ".plot.js", PlotDataScript(series, options, name));
   captions_.push_back(caption.empty() ? options.title : caption);
 }
 

@@ -160,12 +160,21 @@ std::string RenderScenarioPage(const ScenarioPage& page) {
         h << "<h3 class=\"figures\">" << E(s.title) << (dir.empty() ? "" : " — " + E(dir.substr(0, dir.size() - 1)))
           << "</h3>\n";
       }
-      h << "<figure><a href=\"" << E(f) << "\"><img src=\"" << E(f) << "\" alt=\"" << E(FileName(f))
-        << "\" loading=\"lazy\"></a><figcaption>" << E(f) << "</figcaption></figure>\n";
+      const auto data = page.plot_data.find(f);
+      h << "<figure";
+      if (data != page.plot_data.end()) h << " data-plot=\"" << E(data->second) << "\"";
+      h << "><a href=\"" << E(f) << "\"><img src=\"" << E(f) << "\" alt=\"" << E(FileName(f)) << "\"></a><figcaption>"
+        << E(f) << "</figcaption>";
+      if (data != page.plot_data.end()) h << "<script src=\"" << E(data->second) << "\"></script>";
+      h << "</figure>\n";
       ++figures;
     }
   }
   if (figures == 0) h << "<p>No figures (output.figures: false, or the run wrote none).</p>\n";
+  // The explorer sits at the top of the results folder, one level up.
+  if (!page.plot_data.empty())
+    h << "<script src=\"../"
+      << "plot_explorer.js\"></script>\n";
 
   if (!page.key_numbers.empty()) h << "<h2 id=\"numbers\">Key numbers</h2>\n" << KeyNumberTable(page.key_numbers);
 

@@ -59,6 +59,10 @@ void Marker(std::ostringstream& s, MarkerShape shape, double x, double y, const 
 
 }  // namespace
 
+std::string SeriesColour(const PlotSeries& series, size_t index) {
+  return series.colour.empty() ? kColours[index % 10] : series.colour;
+}
+
 std::string WheelColour(double fraction) {
   fraction -= std::floor(fraction);
   std::ostringstream s;

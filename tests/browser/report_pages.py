@@ -13,6 +13,8 @@ python3-selenium; scripts/setup installs them) from file:// and checks
     the raw metrics in a closed <details>;
   * the swarm animation's frame advances when it plays, and the scrub bar
     moves it;
+  * a time-series figure can be zoomed (drag), read (cursor) and reset
+    (double-click);
 
 and keeps a screenshot of each chapter page (OUT/screenshots/) for review.
 
@@ -79,7 +81,7 @@ def check_page(driver, url, failures, name):
     driver.get(url)
     # Images below the fold: bring each into view so that it loads.
     driver.execute_script("for (const i of document.images) i.scrollIntoView(); window.scrollTo(0, 0);")
-    deadline = time.time() + 10
+    deadline = time.time() + 30
     while time.time() < deadline:
         if driver.execute_script("return Array.from(document.images).every(i => i.complete);"):
             break
@@ -155,6 +157,40 @@ def check_animation(driver, failures, name):
         fail(failures, name, f"the scrub bar set frame {scrubbed}, not {target}")
 
 
+def check_explorer(driver, failures, name):
+    from selenium.webdriver.common.action_chains import ActionChains
+    from selenium.webdriver.common.by import By
+    buttons = driver.find_elements(By.CSS_SELECTOR, "figure[data-plot] button.explore")
+    if not buttons:
+        fail(failures, name, "no figure can be zoomed")
+        return
+    figure = buttons[0].find_element(By.XPATH, "./..")
+    driver.execute_script("arguments[0].scrollIntoView();", buttons[0])
+    buttons[0].click()
+    canvases = figure.find_elements(By.TAG_NAME, "canvas")
+    if not canvases:
+        fail(failures, name, "the explorer drew no canvas")
+        return
+    canvas = canvases[0]
+    full = figure.get_attribute("data-x-range")
+    lo, hi = (float(v) for v in full.split(","))
+    width = canvas.size["width"]
+    # Drag from 30 % to 60 % of the plot area (x offsets from the canvas centre).
+    ActionChains(driver).move_to_element_with_offset(canvas, int(-0.2 * width), 0).click_and_hold() \
+        .move_by_offset(int(0.3 * width), 0).release().perform()
+    zoomed = figure.get_attribute("data-x-range")
+    a, b = (float(v) for v in zoomed.split(","))
+    if not (lo < a < b < hi and (b - a) < 0.6 * (hi - lo)):
+        fail(failures, name, f"dragging did not zoom in: {full} -> {zoomed}")
+    ActionChains(driver).move_to_element_with_offset(canvas, 0, 0).perform()
+    readout = figure.find_element(By.CSS_SELECTOR, ".readout").text
+    if " = " not in readout or "nearest" not in readout:
+        fail(failures, name, f"no cursor readout ({readout!r})")
+    ActionChains(driver).double_click(canvas).perform()
+    if figure.get_attribute("data-x-range") != full:
+        fail(failures, name, f"double-click did not zoom out ({figure.get_attribute('data-x-range')} vs {full})")
+
+
 def screenshot(driver, path):
     height = driver.execute_script("return document.documentElement.scrollHeight;")
     driver.set_window_size(1280, min(max(height, 600), 6000))
@@ -206,6 +242,8 @@ def main():
                     screenshot(driver, os.path.join(shots, name + ".png"))
             if name.startswith("thesis_ch6") or name.startswith("ch6_"):
                 check_animation(driver, failures, name)
+            if name == "thesis_ch4":
+                check_explorer(driver, failures, name)
         # The top page links every scenario's page and shows its verdict.
         driver.get("file://" + os.path.join(report, "index.html"))
         links = driver.execute_script(

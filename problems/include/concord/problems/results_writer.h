@@ -38,7 +38,9 @@ class ResultsWriter {
   // DIR/<name>.csv; full double precision (17 significant digits); `every`
   // keeps every k-th row (the last row is always kept).
   void WriteCsv(const std::string& name, const TimeSeriesTable& table, int every = 1);
-  // DIR/<name>.svg, listed in index.html with its caption.
+  // DIR/<name>.svg, listed in index.html with its caption; for a time series
+  // (not options.equal_axes) also DIR/<name>.plot.js, the thinned data the
+  // report's figure explorer zooms (plot_explorer.h), listed as an attachment.
   void WriteFigure(const std::string& name, const std::vector<PlotSeries>& series, const PlotOptions& options,
                    const std::string& caption = "");
   // DIR/<name> (name with its extension): another file of the run, e.g. an

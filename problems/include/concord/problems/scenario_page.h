@@ -12,6 +12,7 @@
 // and the top page DIR/index.html: a table of every scenario with its
 // verdict and headline numbers, linking to its page.
 
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -41,7 +42,10 @@ struct ScenarioPage {
   std::vector<std::pair<KeyNumber, nlohmann::json>> key_numbers;  // with their values (null when absent)
   std::vector<PageSection> sections;
   std::vector<std::string> animations;  // data scripts relative to the scenario folder (player beside each)
-  nlohmann::json graph;                 // the graph facts, shown collapsed
+  // figure → its .plot.js (relative to the scenario folder), for the figures
+  // the explorer can zoom; the explorer is plot_explorer.js one folder up (reproduce writes it).
+  std::map<std::string, std::string> plot_data;
+  nlohmann::json graph;  // the graph facts, shown collapsed
 };
 
 // DIR/<name>/index.html.

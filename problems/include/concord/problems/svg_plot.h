@@ -6,6 +6,7 @@
 // thinned to what the picture can show (PlotOptions::max_points_per_series),
 // keeping each bucket's extremes, so a figure stays small however long the run.
 
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -48,6 +49,9 @@ struct PlotOptions {
 // The points of a line series a plot draws (ThinnedForPlot keeps both ends
 // and each bucket's minimum and maximum of y, in their order).
 PlotSeries ThinnedForPlot(const PlotSeries& series, int max_points);
+
+// The colour a plot draws series `index` in: its own, else the palette's.
+std::string SeriesColour(const PlotSeries& series, size_t index);
 
 // A colour for a value in [0, 1) around the colour wheel (hsl), e.g. an
 // agent's start angle / 2π.
