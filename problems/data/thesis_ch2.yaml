@@ -111,6 +111,7 @@ thesis_claims:
     value: 1.0
     relation: below
     concord: design.thesis.spectral_radius_A_minus_lambda_BK
+    indexed_by: design.thesis.lambdas
     evidence: [design.thesis.lambdas, design.thesis.K]
     note: >-
       A certificate of Theorem 2.1 makes each Laplacian mode's closed loop A - lambda B K converge, so its

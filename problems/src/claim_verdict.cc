@@ -65,7 +65,8 @@ double PrintedAt(const Numbers& printed, size_t k) {
   return printed.shape.empty() ? printed.values[0] : printed.values[k];
 }
 
-void CompareNumbers(const ThesisClaim& c, const Numbers& printed, const Numbers& concord, ClaimVerdict& v) {
+void CompareNumbers(const ThesisClaim& c, const Numbers& printed, const Numbers& concord, const nlohmann::json* names,
+                    ClaimVerdict& v) {
   const bool broadcast = printed.shape.empty() && c.relation != ClaimRelation::kEquals;
   if (!broadcast && printed.shape != concord.shape) {
     v.verdict = Verdict::kNotComparable;
@@ -110,7 +111,13 @@ void CompareNumbers(const ThesisClaim& c, const Numbers& printed, const Numbers&
     if (excess > worst_excess) worst_excess = excess, worst = k;
   }
   const double x = concord.values[worst], p = PrintedAt(printed, worst);
-  const std::string at = Index(concord, worst);
+  std::string at = Index(concord, worst);
+  // Name the entry by the list that indexes it (a flat value's entry k is names[k]).
+  if (names != nullptr && names->is_array() && concord.shape.size() == 1 && worst < names->size()) {
+    const std::string key = c.indexed_by.substr(c.indexed_by.find_last_of('.') + 1);
+    const nlohmann::json& name = (*names)[worst];
+    at += " (" + key + " = " + (name.is_number() ? Num(name.get<double>()) : name.dump()) + ")";
+  }
   const bool strict = c.relation == ClaimRelation::kAbove || c.relation == ClaimRelation::kBelow;
   const bool holds = strict ? worst_excess < 0 : worst_excess <= 0;
   v.verdict = holds ? Verdict::kReproduced : Verdict::kRefuted;
@@ -283,7 +290,8 @@ ClaimVerdict JudgeClaim(const ThesisClaim& claim, const nlohmann::json& run) {
     v.reason = claim.concord + " is not a number or a matrix of numbers";
     return v;
   }
-  CompareNumbers(claim, *printed, *concord, v);
+  const nlohmann::json* names = claim.indexed_by.empty() ? nullptr : FindAtPath(run, claim.indexed_by);
+  CompareNumbers(claim, *printed, *concord, names, v);
   return v;
 }
 

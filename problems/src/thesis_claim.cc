@@ -77,6 +77,10 @@ Schema ThesisClaimSchema() {
       .Default(nlohmann::json::array());
   s.List("evidence", StringElement(), "further paths whose values are shown beside the verdict")
       .Default(nlohmann::json::array());
+  s.String("indexed_by",
+           "a list (design.…, simulation.…, inspect.…) naming the entries of Concord's value, e.g. the lambda of "
+           "each spectral radius: the reason names the worst entry by it")
+      .Default("");
   s.Number("min_horizon_s",
            "the claim speaks of a run at least this long (simulation.horizon_s); a shorter run is not comparable, s")
       .NonNegative()
@@ -113,6 +117,8 @@ void CheckThesisClaims(const nlohmann::json& claims) {
         throw InputError(at + ".premises[" + std::to_string(k) + "].path",
                          "must start with design., simulation. or inspect.", "'" + path + "'");
     }
+    if (const std::string by = c.at("indexed_by").get<std::string>(); !by.empty() && !StartsWithSection(by))
+      throw InputError(at + ".indexed_by", "must start with design., simulation. or inspect.", "'" + by + "'");
     const nlohmann::json& evidence = c.at("evidence");
     for (size_t k = 0; k < evidence.size(); ++k) {
       const std::string path = evidence[k].get<std::string>();
@@ -144,6 +150,7 @@ std::vector<ThesisClaim> ThesisClaimsOf(const Problem& problem) {
       t.premises.push_back(std::move(premise));
     }
     t.evidence = c.value("evidence", std::vector<std::string>{});
+    t.indexed_by = c.value("indexed_by", std::string());
     t.min_horizon_s = c.value("min_horizon_s", 0.0);
     t.note = c.value("note", std::string());
     out.push_back(std::move(t));

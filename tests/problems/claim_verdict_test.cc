@@ -141,7 +141,7 @@ TEST(ThesisClaims, Chapter2PrintedGainIsRefutedByItsSpectralRadius) {
   };
   const json radii = {radius(1.0), radius(4.0)};
   EXPECT_NEAR(radii[1].get<double>(), 1.196, 5e-4);
-  const json run = {{"design", {{"thesis", {{"spectral_radius_A_minus_lambda_BK", radii}}}}}};
+  const json run = {{"design", {{"thesis", {{"spectral_radius_A_minus_lambda_BK", radii}, {"lambdas", {1.0, 4.0}}}}}}};
   const ThesisClaim* stable = nullptr;
   for (const ThesisClaim& c : claims)
     if (c.id == "printed_gain_stable") stable = &c;
@@ -149,6 +149,7 @@ TEST(ThesisClaims, Chapter2PrintedGainIsRefutedByItsSpectralRadius) {
   const ClaimVerdict v = JudgeClaim(*stable, run);
   EXPECT_EQ(v.verdict, Verdict::kRefuted);
   EXPECT_NE(v.reason.find("1.196"), std::string::npos) << v.reason;
+  EXPECT_NE(v.reason.find("(lambdas = 4)"), std::string::npos) << v.reason;  // named by its eigenvalue
   // The γ and K claims presume a feasible (2.19) and say so.
   for (const ThesisClaim& c : claims)
     if (c.id != "printed_gain_stable") {

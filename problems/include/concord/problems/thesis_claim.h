@@ -59,6 +59,9 @@ struct ThesisClaim {
   std::string concord;
   std::vector<ClaimPremise> premises;
   std::vector<std::string> evidence;  // further paths shown beside the verdict
+  // A list that names the entries of Concord's value (e.g. the λ of each
+  // spectral radius): the reason says which one is worst ("… at lambdas = 4"). "" = none.
+  std::string indexed_by;
   // The claim speaks of a run at least this long (simulation.horizon_s); a
   // shorter run (e.g. reproduce --set time.horizon_s=2) is not comparable. 0: any.
   double min_horizon_s = 0.0;
