@@ -30,7 +30,9 @@ const bool kRegistered = RegisterCommand(
        sub->add_option(
            "--problems", args->problems,
            "scenario folder (default: installed share/concord/problems, else the source tree's problems/data)");
-       sub->add_option("--only", args->only, "run only these scenarios (file stems; repeatable or comma-separated; an unknown name is bad input)");
+       sub->add_option(
+           "--only", args->only,
+           "run only these scenarios (file stems; repeatable or comma-separated; an unknown name is bad input)");
        return std::function<int()>([args, &common]() -> int {
          problems::InstallInterruptHandler();  // SIGINT: the report as far as it got, marked interrupted
          problems::ProgressReporter progress = problems::ProgressReporter::Automatic(common.json);
