@@ -10,6 +10,8 @@
 #include "concord/io/atomic_file.h"
 #include "concord/io/output_folder.h"
 #include "concord/mat/mat_file.h"
+#include "concord/problems/plot_explorer.h"
+#include "concord/problems/report_value.h"
 
 namespace concord::problems {
 
@@ -92,28 +94,6 @@ std::string BriefValueText(const nlohmann::json& v) {
 
 namespace {
 
-std::string ValueText(const nlohmann::json& v) {
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_number_float()) {
-    std::ostringstream s;
-    s << std::setprecision(6) << v.get<double>();
-    return s.str();
-  }
-  if (v.is_array()) {
-    bool scalars = v.size() <= 12;
-    for (const auto& e : v) scalars = scalars && !e.is_structured();
-    if (!scalars) {
-      std::string summary = "[";
-      summary.append(std::to_string(v.size())).append(" entries]");
-      return summary;
-    }
-    std::string out = "[";
-    for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + ValueText(v[i]);
-    return out + "]";
-  }
-  return v.dump();
-}
-
 void Flatten(const nlohmann::json& obj, const std::string& prefix,
              std::vector<std::pair<std::string, std::string>>& out) {
   for (auto it = obj.begin(); it != obj.end(); ++it) {
@@ -121,7 +101,7 @@ void Flatten(const nlohmann::json& obj, const std::string& prefix,
     if (it->is_object()) {
       Flatten(*it, name, out);
     } else {
-      out.emplace_back(name, ValueText(*it));
+      out.emplace_back(name, ValueHtml(*it));
     }
   }
 }
@@ -136,7 +116,7 @@ std::string JsonToHtmlTable(const nlohmann::json& object) {
   if (object.is_object()) Flatten(object, "", rows);
   std::ostringstream s;
   s << "<table>\n<tr><th>metric</th><th>value</th></tr>\n";
-  for (const auto& [k, v] : rows) s << "<tr><td>" << HtmlEscape(k) << "</td><td>" << HtmlEscape(v) << "</td></tr>\n";
+  for (const auto& [k, v] : rows) s << "<tr><td>" << HtmlEscape(k) << "</td><td>" << v << "</td></tr>\n";
   s << "</table>\n";
   return s.str();
 }
@@ -206,7 +186,15 @@ void ResultsWriter::WriteFigure(const std::string& name, const std::vector<PlotS
                                 const PlotOptions& options, const std::string& caption) {
   WriteSvgPlot((dir_ / (name + ".svg")).string(), series, options);
   figures_.push_back(name + ".svg");
+  // A time series (not a planar figure) can be zoomed on the report's pages:
+  // its thinned data beside it (plot_explorer.h).
+  if (!options.equal_axes) WriteAttachment(name + ".plot.js", PlotDataScript(series, options, name));
   captions_.push_back(caption.empty() ? options.title : caption);
+}
+
+void ResultsWriter::WriteAttachment(const std::string& name, const std::string& text) {
+  WriteText(dir_ / name, text);
+  if (std::find(attachments_.begin(), attachments_.end(), name) == attachments_.end()) attachments_.push_back(name);
 }
 
 void ResultsWriter::WriteSummary(const nlohmann::json& summary) {
@@ -219,6 +207,7 @@ void ResultsWriter::Finish(nlohmann::json& summary, const std::string& notes_tex
   for (const std::string& f : series_files_) listed.push_back(f);
   listed.push_back("summary.json");
   for (const std::string& f : figures_) listed.push_back(f);
+  for (const std::string& f : attachments_) listed.push_back(f);
   listed.push_back("index.html");
   summary["files"] = listed;
   WriteSummary(summary);
@@ -244,6 +233,11 @@ void ResultsWriter::WriteIndex(const std::string& notes_html) {
       s << "<figure><img src=\"" << HtmlEscape(figures_[i]) << "\" alt=\"" << HtmlEscape(captions_[i])
         << "\"><figcaption>" << HtmlEscape(captions_[i]) << "</figcaption></figure>\n";
   }
+  // An animation's data and player (swarm_animation.h), loaded as plain scripts (works from file://).
+  if (std::find(attachments_.begin(), attachments_.end(), "swarm_data.js") != attachments_.end() &&
+      std::find(attachments_.begin(), attachments_.end(), "swarm_player.js") != attachments_.end())
+    s << "<h2>Animation</h2>\n<div class=\"concord-swarm\"></div>\n<script src=\"swarm_data.js\"></script>\n"
+         "<script src=\"swarm_player.js\"></script>\n";
   if (!series_files_.empty()) {
     s << "<h2>Time series</h2>\n<ul>\n";
     for (const auto& f : series_files_)

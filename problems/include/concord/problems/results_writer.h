@@ -55,16 +55,21 @@ class ResultsWriter {
   void WriteMat(const std::string& name, const TimeSeriesTable& table, int every = 1);
   // WriteCsv or WriteMat, by the folder's series format.
   void WriteSeries(const std::string& name, const TimeSeriesTable& table, int every = 1);
-  // DIR/<name>.svg, listed in index.html with its caption.
+  // DIR/<name>.svg, listed in index.html with its caption; for a time series
+  // (not options.equal_axes) also DIR/<name>.plot.js, the thinned data the
+  // report's figure explorer zooms (plot_explorer.h), listed as an attachment.
   void WriteFigure(const std::string& name, const std::vector<PlotSeries>& series, const PlotOptions& options,
                    const std::string& caption = "");
+  // DIR/<name> (name with its extension): another file of the run, e.g. an
+  // animation's data and player, listed after the figures.
+  void WriteAttachment(const std::string& name, const std::string& text);
   // DIR/summary.json (pretty-printed).
   void WriteSummary(const nlohmann::json& summary);
   // DIR/index.html: title, the summary as a table (nested objects flattened
   // to dotted names), the figures, links to the series files. Call last.
   void WriteIndex(const std::string& notes_html = "");
-  // Closes a run: summary["files"] = the series files, summary.json, the figures
-  // and index.html (in that order); writes summary.json, then index.html with
+  // Closes a run: summary["files"] = the series files, summary.json, the figures,
+  // the attachments and index.html (in that order); writes summary.json, then index.html with
   // `notes_text` (HTML-escaped) as its note; appends the names to *files when
   // given.
   void Finish(nlohmann::json& summary, const std::string& notes_text, std::vector<std::string>* files = nullptr);
@@ -73,13 +78,14 @@ class ResultsWriter {
   // The time-series files written (CSV or MAT), in order.
   const std::vector<std::string>& series_files() const { return series_files_; }
   SeriesFormat series_format() const { return series_format_; }
+  const std::vector<std::string>& attachments() const { return attachments_; }
 
  private:
   std::filesystem::path dir_;
   std::string title_;
   nlohmann::json summary_;
   SeriesFormat series_format_;
-  std::vector<std::string> figures_, captions_, series_files_;
+  std::vector<std::string> figures_, captions_, series_files_, attachments_;
 };
 
 // HTML-escapes text.
@@ -89,7 +95,8 @@ std::string HtmlEscape(const std::string& text);
 // numbers to 4 significant digits, strings unquoted, anything else as JSON.
 std::string BriefValueText(const nlohmann::json& v);
 // A flat name → value table of a JSON object (nested objects as dotted
-// names, arrays of ≤ 12 scalars inline, longer arrays summarised).
+// names; values as report_value.h ValueHtml shows them: matrices as
+// matrices, long lists summarised).
 std::string JsonToHtmlTable(const nlohmann::json& object);
 
 }  // namespace concord::problems
