@@ -164,6 +164,14 @@ if(CONCORD_BUILD_TESTS)
   # A test may size its work for the sanitizer build (e.g. Chapter 5's horizons).
   if(CONCORD_SANITIZE)
     target_compile_definitions(concord_test_support PUBLIC CONCORD_SANITIZE_BUILD=1)
+    # More of GCC 12's flow-based warnings misfire on the instrumented test
+    # code, which inlines far more of the standard library than ours: a
+    # std::istringstream move-assignment "writes 1 byte into a region of size
+    # 0" (tests/online/sparse_qp_test.cc). The libraries compile clean with only
+    # -Wno-maybe-uninitialized (above); the Release build keeps them all errors.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      target_compile_options(concord_test_support PUBLIC -Wno-stringop-overflow -Wno-stringop-overread -Wno-array-bounds)
+    endif()
   endif()
   foreach(src IN LISTS concord_test_srcs)
     file(RELATIVE_PATH rel "${CMAKE_CURRENT_SOURCE_DIR}/tests" "${src}")
