@@ -30,10 +30,7 @@ using testing::RunConcord;
 using testing::SourcePath;
 
 std::filesystem::path OutDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(CONCORD_BINARY_DIR) / "test-output" / "chapter3" / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return testing::ScratchFolder("chapter3", name);  // this process's own: tests run in parallel
 }
 
 // agent (1-based) -> trigger instants, from events.csv ("t_s,agent").

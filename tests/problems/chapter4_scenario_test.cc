@@ -41,10 +41,7 @@ using testing::RunConcord;
 using testing::SourcePath;
 
 std::filesystem::path OutDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(CONCORD_BINARY_DIR) / "test-output" / "chapter4" / name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return testing::ScratchFolder("chapter4", name);  // this process's own: tests run in parallel
 }
 
 const char* const kFiles[] = {"states.csv",           "inputs.csv",        "estimates.csv",      "errors.csv",

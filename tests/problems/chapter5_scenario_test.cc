@@ -18,6 +18,7 @@
 // flipped 7.50e-4, case 2 2.49e-3 (2.50e-3 with tolerance 1e-6 everywhere).
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -39,7 +40,9 @@ using concord::testing::RunConcord;
 using concord::testing::SourcePath;
 
 std::filesystem::path OutDir(const std::string& name) {
-  return std::filesystem::path(CONCORD_BINARY_DIR) / "test-output" / "chapter5" / name;
+  // This process's own: two tests simulate the same file, and ctest runs them
+  // in parallel. Simulate() empties it; the tests read it afterwards.
+  return std::filesystem::path(::testing::TempDir()) / ("concord_chapter5_" + std::to_string(::getpid())) / name;
 }
 
 nlohmann::json Simulate(const std::string& file, const std::vector<std::string>& sets, int* exit_code) {

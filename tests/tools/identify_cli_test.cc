@@ -52,8 +52,8 @@ void WriteRecord(const std::string& path, double sigma, double t_end) {
 }
 
 std::string TempFile(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(CONCORD_BINARY_DIR) / "test-output" / "identify";
-  std::filesystem::create_directories(dir);
+  // A folder of this process's own: ctest runs each test in a process, in parallel.
+  static const std::filesystem::path dir = concord::testing::ScratchFolder("identify_cli", "files");
   return (dir / name).string();
 }
 

@@ -36,10 +36,7 @@ using testing::RunCommand;
 using testing::SourcePath;
 
 fs::path Scratch(const std::string& name) {
-  const fs::path d = fs::path(CONCORD_BINARY_DIR) / "test-output" / "output_faults" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return testing::ScratchFolder("output_faults", name);  // this process's own
 }
 
 std::string Quote(const std::string& s) { return "'" + s + "'"; }
