@@ -10,15 +10,40 @@ namespace concord::online {
 
 Status ZbfQpOptions::Validate(std::string* why) const {
   models::OptionsCheck check("ZbfQpOptions", why);
+  const bool single = model == ZbfAgentModel::kSingleIntegrator;
   check.Positive("safety_distance_m", safety_distance_m)
       .Positive("gamma", gamma)
-      .Rule(!alpha.empty(), "alpha", "have one entry per agent (at least one)", "an empty vector")
-      .Rule(beta.size() == alpha.size(), "beta", "have the size of alpha (" + std::to_string(alpha.size()) + ")",
-            "size " + std::to_string(beta.size()))
-      .PositiveEach("alpha", alpha)
-      .PositiveEach("beta", beta)
-      .NonNegative("sensing_radius_m", sensing_radius_m)
-      .Positive("min_gap_m", min_gap_m);
+      .Rule(!alpha.empty(), "alpha", "have one entry per agent (at least one)", "an empty vector");
+  if (!single)
+    check.Rule(beta.size() == alpha.size(), "beta", "have the size of alpha (" + std::to_string(alpha.size()) + ")",
+               "size " + std::to_string(beta.size()));
+  check.PositiveEach("alpha", alpha);
+  if (!single) check.PositiveEach("beta", beta);
+  check.NonNegative("sensing_radius_m", sensing_radius_m).Positive("min_gap_m", min_gap_m);
+  if (single) {
+    check.Positive("sensing_radius_m", sensing_radius_m)
+        .Rule(obstacles.empty(), "obstacles", "be empty with model kSingleIntegrator (walls are its static rows)",
+              std::to_string(obstacles.size()) + " obstacles")
+        .Rule(!enforce_velocity_limits, "enforce_velocity_limits",
+              "be false with model kSingleIntegrator (its input is a velocity)", "true")
+        .NonNegative("wall_margin_m", wall_margin_m);
+    if (!walls.empty()) check.Positive("wall_gain", wall_gain);
+    for (std::size_t k = 0; k < walls.size() && check.ok(); ++k) {
+      const std::string field = "walls[" + std::to_string(k) + "]";
+      std::string got = "(";  // += (GCC 12's -Wrestrict misfires on chains of operator+)
+      got += models::OptionsCheck::Format(walls[k].normal.x());
+      got += ", ";
+      got += models::OptionsCheck::Format(walls[k].normal.y());
+      got += ")";
+      check
+          .Rule(walls[k].normal.allFinite() && walls[k].normal.norm() > 0.0, field + ".normal",
+                "be finite and non-zero", got)
+          .Finite(field + ".offset_m", walls[k].offset_m);
+    }
+  } else {
+    check.Rule(walls.empty(), "walls", "be empty with model kDoubleIntegrator",
+               std::to_string(walls.size()) + " walls");
+  }
   if (enforce_velocity_limits) check.Positive("velocity_barrier_gain_per_s", velocity_barrier_gain_per_s);
   for (std::size_t k = 0; k < obstacles.size() && check.ok(); ++k) {
     const std::string field = "obstacles[" + std::to_string(k) + "]";
@@ -35,7 +60,7 @@ Status ZbfQpOptions::Validate(std::string* why) const {
         .IntAtLeast("repair_max_rows", repair_max_rows, 1)
         .Nested("repair_solver", repair_solver.Validate(&inner), inner);
   }
-  if (check.ok() && sensing_radius_m > 0.0 && !allow_short_radius) {
+  if (check.ok() && sensing_radius_m > 0.0 && !allow_short_radius && !single) {
     // A radius below (6.23) cannot keep the guarantee (pairs can enter it already unsafe).
     const double alpha_min = *std::min_element(alpha.begin(), alpha.end());
     const double beta_max = *std::max_element(beta.begin(), beta.end());
@@ -251,21 +276,7 @@ int ZbfQpController::AgentConstraints(int i, std::span<const Eigen::Vector2d> p,
 bool ZbfQpController::AssembleCentralized(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
                                           std::span<const Eigen::Vector2d> u_nominal, SparseQpProblem& qp) {
   if (!Check(p, v, u_nominal, static_cast<std::size_t>(n_)) || !rows_.Prepare(p, v)) return false;
-  const int n = n_;
-  std::vector<Eigen::Triplet<double>> t;
-  std::vector<double> lo, up;
-  const int rows = rows_.CentralizedRows(p, v, t, lo, up);
-  qp.P.resize(2 * n, 2 * n);
-  qp.P.setIdentity();
-  qp.q.resize(2 * n);
-  for (int i = 0; i < n; ++i) qp.q.segment<2>(2 * i) = -u_nominal[i];
-  qp.r = 0.0;
-  for (int i = 0; i < n; ++i) qp.r += 0.5 * u_nominal[i].squaredNorm();
-  qp.A.resize(rows, 2 * n);
-  qp.A.setFromTriplets(t.begin(), t.end());
-  qp.A.makeCompressed();
-  qp.l = Eigen::Map<Eigen::VectorXd>(lo.data(), rows);
-  qp.u = Eigen::Map<Eigen::VectorXd>(up.data(), rows);
+  rows_.CentralizedQp(p, v, u_nominal, qp);
   return true;
 }
 

@@ -9,7 +9,8 @@ namespace concord::online {
 Status ZbfRows::Setup(int num_agents, const ZbfQpOptions& o, std::string* why) {
   n_ = 0;
   const std::size_t n = static_cast<std::size_t>(std::max(0, num_agents));
-  if (num_agents < 1 || o.alpha.size() != n || o.beta.size() != n) {
+  const bool single = o.model == ZbfAgentModel::kSingleIntegrator;
+  if (num_agents < 1 || o.alpha.size() != n || (!single && o.beta.size() != n)) {
     if (why != nullptr)
       *why = "ZbfRows::Setup expects N ≥ 1 agents and alpha, beta of size N, got N = " + std::to_string(num_agents) +
              ", sizes " + std::to_string(o.alpha.size()) + " and " + std::to_string(o.beta.size());
@@ -22,15 +23,21 @@ Status ZbfRows::Setup(int num_agents, const ZbfQpOptions& o, std::string* why) {
   enforce_velocity_limits_ = o.enforce_velocity_limits;
   share_rule_ = o.share_rule;
   alpha_ = o.alpha;
-  beta_ = o.beta;
+  beta_ = single ? std::vector<double>(n, 0.0) : o.beta;
   obstacles_ = o.obstacles;
-  const double alpha_min = *std::min_element(alpha_.begin(), alpha_.end());
-  const double beta_max = *std::max_element(beta_.begin(), beta_.end());
+  single_integrator_ = single;
+  walls_ = single ? o.walls : std::vector<ZbfWall>{};
+  wall_gain_ = o.wall_gain;
+  wall_margin_m_ = o.wall_margin_m;
   radius_.assign(n, 0.0);
   corrected_radius_.assign(n, 0.0);
   obstacle_radius_.assign(n, 0.0);
   max_radius_ = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
+  // Single integrators: one neighbour radius, chosen by the caller (no (6.23)).
+  if (single) radius_.assign(n, o.sensing_radius_m), corrected_radius_ = radius_, max_radius_ = o.sensing_radius_m;
+  const double alpha_min = *std::min_element(alpha_.begin(), alpha_.end());
+  const double beta_max = *std::max_element(beta_.begin(), beta_.end());
+  for (std::size_t i = 0; i < n && !single; ++i) {
     corrected_radius_[i] = NeighbourRadius(o.safety_distance_m, alpha_[i], alpha_min, beta_[i], beta_max, o.gamma);
     // Obstacles: (6.23) with α_j = 0 and β_j = 0 (they neither brake nor move).
     const double obstacle_corrected = NeighbourRadius(o.safety_distance_m, alpha_[i], 0.0, beta_[i], 0.0, o.gamma);
@@ -48,7 +55,7 @@ Status ZbfRows::Setup(int num_agents, const ZbfQpOptions& o, std::string* why) {
     return Status::kInvalidInput;
   }
   box_only_.assign(n, 0);
-  max_agent_rows_ = static_cast<int>(n - 1 + obstacles_.size());
+  max_agent_rows_ = static_cast<int>(n - 1 + obstacles_.size() + walls_.size());
   n_ = num_agents;
   return Status::kSolved;
 }
@@ -186,6 +193,7 @@ int ZbfRows::CentralizedRows(std::span<const Eigen::Vector2d> p, std::span<const
     Eigen::Vector2d lo, hi;
     InputBounds(i, v, lo, hi);
     for (int c = 0; c < 2; ++c) {
+      if (lo[c] == -inf && hi[c] == inf) continue;  // no box (single integrators with α_i = ∞)
       t.emplace_back(row, 2 * i + c, 1.0);
       lower.push_back(lo[c]);
       upper.push_back(hi[c]);
@@ -193,6 +201,25 @@ int ZbfRows::CentralizedRows(std::span<const Eigen::Vector2d> p, std::span<const
     }
   }
   return row;
+}
+
+void ZbfRows::CentralizedQp(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                            std::span<const Eigen::Vector2d> u_nominal, SparseQpProblem& qp) const {
+  const int n = n_;
+  std::vector<Eigen::Triplet<double>> t;
+  std::vector<double> lo, up;
+  const int rows = CentralizedRows(p, v, t, lo, up);
+  qp.P.resize(2 * n, 2 * n);
+  qp.P.setIdentity();
+  qp.q.resize(2 * n);
+  for (int i = 0; i < n; ++i) qp.q.segment<2>(2 * i) = -u_nominal[i];
+  qp.r = 0.0;
+  for (int i = 0; i < n; ++i) qp.r += 0.5 * u_nominal[i].squaredNorm();
+  qp.A.resize(rows, 2 * n);
+  qp.A.setFromTriplets(t.begin(), t.end());
+  qp.A.makeCompressed();
+  qp.l = Eigen::Map<Eigen::VectorXd>(lo.data(), rows);
+  qp.u = Eigen::Map<Eigen::VectorXd>(up.data(), rows);
 }
 
 }  // namespace concord::online

@@ -55,6 +55,24 @@ inline ZbfPair ComputeZbfPair(const Eigen::Vector2d& p_i, const Eigen::Vector2d&
   return r;
 }
 
+// The same terms for single integrators ṗ = u (the Robotarium's barrier
+// certificate, not a thesis equation): h_ij = ‖Δp_ij‖² − D², and ḣ_ij ≥ −γh³,
+// i.e. 2Δp_ijᵀ(u_i − u_j) ≥ −γh³, written in the form of (6.19):
+//
+//   −Δp_ijᵀ(u_i − u_j) ≤ b_ij = γh³/2.
+//
+// `inside_margin` is set when h ≤ 0 (at or inside the unsafe set); `distance` = ‖Δp‖.
+inline ZbfPair ComputeSingleIntegratorZbfPair(const Eigen::Vector2d& p_i, const Eigen::Vector2d& p_j,
+                                              double distance_offset, double gamma) noexcept {
+  ZbfPair r;
+  r.dp = p_i - p_j;
+  r.distance = r.dp.norm();
+  r.h = r.dp.squaredNorm() - distance_offset * distance_offset;
+  r.b = 0.5 * gamma * r.h * r.h * r.h;
+  r.inside_margin = !(r.h > 0.0);
+  return r;
+}
+
 // h_ij alone (6.15), NaN inside the unsafe set (‖Δp‖ < D).
 double BarrierValue(const Eigen::Vector2d& p_i, const Eigen::Vector2d& v_i, const Eigen::Vector2d& p_j,
                     const Eigen::Vector2d& v_j, double alpha_sum, double distance_offset) noexcept;

@@ -85,7 +85,7 @@ enum class ZbfRepair {
   kNeighbourhood,  // joint QP over the infeasible agents' neighbourhoods first (see above)
 };
 
-// CircularObstacle and ZbfShareRule are declared in zbf_rows.h.
+// CircularObstacle, ZbfShareRule, ZbfAgentModel and ZbfWall are declared in zbf_rows.h.
 
 struct ZbfQpOptions {
   double safety_distance_m = 0.1;  // D_s > 0 of (6.15)
@@ -115,13 +115,24 @@ struct ZbfQpOptions {
   int repair_max_agents = 256;
   int repair_max_rows = 32768;
   PairwiseProjectionOptions repair_solver;
+  // The agents' model (zbf_rows.h). kSingleIntegrator (ṗ_i = u_i, the
+  // Robotarium's barrier, single_integrator_barrier.h): gamma is the gain of
+  // ḣ ≥ −γh³ with h = ‖Δp‖² − D_s², sensing_radius_m (> 0) is the one
+  // neighbour radius, beta is not read, there are no obstacles and no
+  // velocity barriers (enforce_velocity_limits = false), and `walls` with
+  // ḣ_w ≥ −wall_gain·h_w³, h_w = c_w − wall_margin_m − n_wᵀp, may be given.
+  ZbfAgentModel model = ZbfAgentModel::kDoubleIntegrator;
+  std::vector<ZbfWall> walls;
+  double wall_gain = 0.0;      // k_w > 0 when walls are given
+  double wall_margin_m = 0.0;  // ≥ 0
 
   // kSolved, or kInvalidInput with *why naming the field, its value and the
   // rule (e.g. "ZbfQpOptions.gamma must be finite and > 0, got -1"): the
   // scalars above, alpha and beta of one size ≥ 1 with finite entries > 0,
   // the obstacles, qp, and (with repair = kNeighbourhood) the repair fields and
   // repair_solver; a sensing radius below some agent's corrected (6.23)
-  // radius unless allow_short_radius.
+  // radius unless allow_short_radius; with kSingleIntegrator the rules of
+  // `model` above (and no (6.23) radius).
   [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 

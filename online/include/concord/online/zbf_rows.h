@@ -52,8 +52,24 @@
 // relaxed by its fallback together with the safety rows, and the group and
 // centralized QPs used the unclamped interval, empty when |v_{i,c}| > β_i + α_i/k_v.)
 //
-// Setup() allocates; Prepare() and the row functions (but CentralizedRows())
-// neither allocate nor throw.
+// Agent models (ZbfAgentModel). Everything above is the double integrator of
+// (6.1), the default. The single-integrator kind (ṗ_i = u_i; the barrier of
+// the Robotarium's certificate, rps create_single_integrator_barrier_certificate,
+// single_integrator_barrier.h) changes only the terms of a row:
+//
+//  pair      −Δp_ijᵀu_i + Δp_ijᵀu_j ≤ b_ij = γh_ij³/2 with h_ij = ‖Δp_ij‖² − D_s²
+//            (zbf.h, ComputeSingleIntegratorZbfPair), for every pair within the
+//            one neighbour radius sensing_radius_m (the caller chooses it so
+//            that the pairs beyond it cannot bind: single_integrator_barrier.h),
+//            split by the share rule as above;
+//  wall      n_wᵀu_i ≤ k_w h_w³ with h_w = c_w − margin − n_wᵀp_i for every wall
+//            n_wᵀp ≤ c_w (ZbfWall; the rps boundary: k_w = 0.4γ, margin D_s/2),
+//            formed where obstacle rows are (the robot takes the whole b);
+//  bounds    the box ‖u_i‖∞ ≤ α_i alone (no velocity barrier); α_i may be +∞
+//            here (no box: CentralizedRows() then writes no bound rows).
+//
+// Setup() allocates; Prepare() and the row functions (but CentralizedRows()
+// and CentralizedQp()) neither allocate nor throw.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -66,6 +82,7 @@
 #include "concord/models/status.h"
 #include "concord/online/neighbour_grid.h"
 #include "concord/online/pairwise_projection.h"
+#include "concord/online/sparse_qp.h"
 #include "concord/online/zbf.h"
 
 namespace concord::online {
@@ -73,6 +90,18 @@ namespace concord::online {
 struct CircularObstacle {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // m
   double radius_m = 0.0;                             // ≥ 0; enters the distance: D = D_s + radius
+};
+
+// The agents' model: which barrier the rows come from (see above).
+enum class ZbfAgentModel {
+  kDoubleIntegrator,  // ṗ = v, v̇ = u (6.1), h_ij of (6.15) (the default)
+  kSingleIntegrator,  // ṗ = u, h_ij = ‖Δp_ij‖² − D_s², ḣ_ij ≥ −γh_ij³
+};
+
+// A straight wall nᵀp ≤ c the agents stay behind (kSingleIntegrator only).
+struct ZbfWall {
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();  // n, finite and non-zero (outward: the side to stay off)
+  double offset_m = 0.0;                              // c (m for a unit normal)
 };
 
 enum class ZbfShareRule {
@@ -96,8 +125,9 @@ class ZbfRows {
  public:
   // Per-agent radii (6.23), obstacles and the neighbour grid for N agents
   // from options that passed ZbfQpOptions::Validate() with alpha and beta of
-  // size N. Allocates. Returns kInvalidInput (reason in *why) when N < 1,
-  // alpha or beta is not of size N, or the neighbour grid cannot be set up.
+  // size N (with kSingleIntegrator: alpha of size N, entries > 0 or +∞; beta
+  // is not read). Allocates. Returns kInvalidInput (reason in *why) when
+  // N < 1, alpha or beta is not of size N, or the neighbour grid cannot be set up.
   [[nodiscard]] Status Setup(int num_agents, const ZbfQpOptions& options, std::string* why);
 
   // Sorts the positions p into the neighbour grid and notes, per agent,
@@ -139,6 +169,12 @@ class ZbfRows {
                       std::vector<Eigen::Triplet<double>>& triplets, std::vector<double>& lower,
                       std::vector<double>& upper) const;
 
+  // The centralized QP: minimise ½Σ‖u_i − û_i‖² (P = I, q = −û, r = ½‖û‖²)
+  // subject to CentralizedRows(), over x = (u_0, …, u_{N−1}). After
+  // Prepare(p, v); u_nominal of size N. Allocates.
+  void CentralizedQp(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
+                     std::span<const Eigen::Vector2d> u_nominal, SparseQpProblem& qp) const;
+
   // Share of b_ij that agent i takes under the share rule, for the pair terms
   // z of (i, j). Inline: it runs once per row; the capacities are computed
   // only when a velocity barrier can bind one of the two agents.
@@ -169,9 +205,22 @@ class ZbfRows {
 
  private:
   ZbfPair Pair(int i, int j, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) const noexcept {
+    if (single_integrator_) return ComputeSingleIntegratorZbfPair(p[i], p[j], safety_distance_m_, gamma_);
     return ComputeZbfPair(p[i], v[i], p[j], v[j], alpha_[i] + alpha_[j], safety_distance_m_, gamma_, min_gap_m_);
   }
-  // f(z, D) for every obstacle within agent i's obstacle radius, D = D_s + r_o.
+  // The row of wall w for an agent at p (kSingleIntegrator): −dpᵀu ≤ b is
+  // n_wᵀu ≤ k_w h_w³; `distance` is h_w, the clearance the statistics report.
+  ZbfPair WallPair(const Eigen::Vector2d& p, const ZbfWall& w) const noexcept {
+    ZbfPair z;
+    z.h = w.offset_m - wall_margin_m_ - w.normal.dot(p);
+    z.dp = -w.normal;
+    z.distance = z.h;
+    z.b = wall_gain_ * z.h * z.h * z.h;
+    z.inside_margin = !(z.h > 0.0);
+    return z;
+  }
+  // f(z, D) for every obstacle within agent i's obstacle radius, D = D_s + r_o,
+  // then f(z, 0) for every wall.
   template <class F>
   void ForEachObstacle(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
                        F&& f) const noexcept {
@@ -180,6 +229,7 @@ class ZbfRows {
       if ((p[i] - ob.centre).norm() - ob.radius_m > obstacle_radius_[i]) continue;
       f(ComputeZbfPair(p[i], v[i], ob.centre, Eigen::Vector2d::Zero(), alpha_[i], offset, gamma_, min_gap_m_), offset);
     }
+    for (const ZbfWall& w : walls_) f(WallPair(p[i], w), 0.0);  // empty for double integrators
   }
   // The velocity barriers of agent i clamped into the box [lo, hi] (the rule above).
   void ClampVelocityBarriers(int i, std::span<const Eigen::Vector2d> v, Eigen::Vector2d& lo,
@@ -194,6 +244,9 @@ class ZbfRows {
   int max_agent_rows_ = 0;
   double safety_distance_m_ = 0.0, gamma_ = 0.0, min_gap_m_ = 0.0, velocity_gain_ = 0.0, max_radius_ = 0.0;
   bool enforce_velocity_limits_ = true;
+  bool single_integrator_ = false;  // ZbfAgentModel::kSingleIntegrator
+  double wall_gain_ = 0.0, wall_margin_m_ = 0.0;
+  std::vector<ZbfWall> walls_;
   ZbfShareRule share_rule_ = ZbfShareRule::kCapacity;
   std::vector<double> alpha_, beta_;
   std::vector<double> radius_, corrected_radius_, obstacle_radius_;
