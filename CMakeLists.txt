@@ -15,6 +15,7 @@ option(CONCORD_BUILD_BENCH "Build the benchmarks in bench/" OFF)
 option(CONCORD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(BUILD_SHARED_LIBS "Build the concord libraries as shared libraries" ON)
 option(CONCORD_WERROR "Treat compiler warnings as errors (on in CI)" ON)
+option(CONCORD_BUILD_PYTHON "Build the Python module concord (python/) when pybind11 and numpy are found" ON)
 option(CONCORD_BUILD_FUZZ "Build the libFuzzer targets of fuzz/ (clang, in its own build folder; fuzz/README.md)" OFF)
 set(CONCORD_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/tests/data"
     CACHE PATH "Public accuracy suites (SDPLIB, CAREX/DAREX, Maros-Meszaros); see tests/data/README.md")
@@ -232,6 +233,25 @@ if(CONCORD_BUILD_TESTS)
              "-DSANITIZER_FLAGS=${install_test_sanitizer_flags}"
              -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/RunInstallTest.cmake)
   set_tests_properties(install.consumer_project PROPERTIES TIMEOUT 900)
+endif()
+
+# ---- the Python module (after the tests: its pytest suites are ctest tests) ----
+# pybind11 from Debian (pybind11-dev) against the Debian interpreter
+# (/usr/bin/python3, whose numpy the module and its tests use); off with a
+# message when either is missing.
+if(CONCORD_BUILD_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "concord: pybind11 or Python 3 development files not found; the Python module is not built")
+  endif()
 endif()
 
 # ---- fuzzing ---------------------------------------------------------------
