@@ -29,6 +29,22 @@ py::list Blocks(const std::vector<Eigen::MatrixXd>& blocks) {
 
 py::object FiniteOrNone(double x) { return std::isfinite(x) ? py::object(py::float_(x)) : py::none(); }
 
+// The infeasibility certificate as `concord sdp --json` prints it, or None.
+py::object Certificate(const design::SdpResult& r) {
+  py::dict c;
+  if (r.status == Status::kDualInfeasible) {
+    c["kind"] = "dual_infeasible";
+    c["d"] = ToNumpyVector(r.dual_infeasibility_certificate);
+    return c;
+  }
+  if (r.status == Status::kPrimalInfeasible) {
+    c["kind"] = "primal_infeasible";
+    c["X"] = Blocks(r.primal_infeasibility_certificate);
+    return c;
+  }
+  return py::none();
+}
+
 py::dict SolutionDict(const SdpSolution& s) {
   const design::SdpResult& r = s.r;
   py::dict d;
@@ -44,6 +60,7 @@ py::dict SolutionDict(const SdpSolution& s) {
   d["solve_time_s"] = r.solve_time_s;
   d["ipopt_status"] = r.ipopt_status_name;
   d["message"] = r.message;
+  d["certificate"] = Certificate(r);
   return d;
 }
 
@@ -119,6 +136,7 @@ design::SdpProblem FromNumpy(py::handle c_obj, py::handle F_obj) {
     design::SdpMatrix Fm;
     for (int b = 0; b < static_cast<int>(blocks.size()); ++b)
       AddBlock(blocks[b], name + "[" + std::to_string(b) + "]", i, b, p.block_sizes, Fm);
+    Fm.Canonicalize();  // the order ReadSdpaFile leaves them in: the same data, the same solve
     p.F.push_back(std::move(Fm));
   }
   p.Validate();  // std::invalid_argument → ValueError
@@ -151,6 +169,7 @@ void BindSdp(py::module_& m) {
       .def_property_readonly("Z", [](const SdpSolution& x) { return Blocks(x.r.Z); })
       .def_property_readonly("X", [](const SdpSolution& x) { return Blocks(x.r.X); })
       .def_property_readonly("iterations", [](const SdpSolution& x) { return x.r.iterations; })
+      .def_property_readonly("certificate", [](const SdpSolution& x) { return Certificate(x.r); })
       .def_property_readonly("solve_time_s", [](const SdpSolution& x) { return x.r.solve_time_s; })
       .def_property_readonly("message", [](const SdpSolution& x) { return x.r.message; })
       .def("to_dict", &SolutionDict)
