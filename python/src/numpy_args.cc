@@ -25,7 +25,8 @@ std::string FormatDouble(double x) {
 }
 
 // numpy.asarray(obj) with its dtype converted exactly to float64 (rules in numpy_args.h).
-py::array AsFloat64(py::handle obj, const std::string& name) {
+py::array AsFloat64(py::handle obj, const std::string& name, bool* converted = nullptr) {
+  if (converted != nullptr) *converted = true;
   if (obj.is_none()) throw ArgTypeError(name + " must be an array of real numbers, got None");
   py::module_ np = py::module_::import("numpy");
   py::array a;
@@ -42,7 +43,10 @@ py::array AsFloat64(py::handle obj, const std::string& name) {
   const char kind = dt.kind();
   const py::ssize_t size = dt.itemsize();
   const std::string dtype_name = py::str(static_cast<const py::handle&>(dt)).cast<std::string>();
-  if (kind == 'f' && size == 8) return a;
+  if (kind == 'f' && size == 8) {
+    if (converted != nullptr) *converted = false;
+    return a;
+  }
   if ((kind == 'f' && size < 8) || ((kind == 'i' || kind == 'u') && size <= 4))
     return a.attr("astype")(np.attr("float64"));
   if (kind == 'f' || kind == 'i' || kind == 'u') {  // int64, uint64, longdouble: exact only if every value round-trips
@@ -79,7 +83,8 @@ bool Native(const py::array& a) { return a.dtype().attr("isnative").cast<bool>()
 }  // namespace
 
 MatrixArg::MatrixArg(py::handle obj, const std::string& name, long rows, long cols) {
-  py::array a = AsFloat64(obj, name);
+  bool converted = true;
+  py::array a = AsFloat64(obj, name, &converted);
   if (a.ndim() == 0) a = a.attr("reshape")(1, 1);
   if (a.ndim() != 2) throw ArgValueError(name + " must be a 2-D array (a matrix), got a " + ShapeText(a));
   const long r = static_cast<long>(a.shape(0)), c = static_cast<long>(a.shape(1));
@@ -93,8 +98,11 @@ MatrixArg::MatrixArg(py::handle obj, const std::string& name, long rows, long co
   const py::ssize_t s0 = a.strides(0), s1 = a.strides(1);
   const bool aligned = reinterpret_cast<std::uintptr_t>(a.data()) % alignof(double) == 0;
   const bool column_major = (s0 == 8 || r <= 1) && s1 > 0 && s1 % 8 == 0 && (s1 / 8 >= r || c <= 1);
-  mapped_ = aligned && column_major && Native(a) && r > 0 && c > 0;
-  if (!mapped_) a = py::module_::import("numpy").attr("asfortranarray")(a);
+  mapped_ = !converted && aligned && column_major && Native(a) && r > 0 && c > 0;
+  if (!mapped_) {  // one copy, column-major, native float64 (also from a byte-swapped one)
+    py::module_ np = py::module_::import("numpy");
+    a = np.attr("asfortranarray")(a, py::arg("dtype") = np.attr("float64"));
+  }
   keep_ = a;
   const Eigen::Index outer = mapped_ ? (c <= 1 ? std::max<long>(r, 1) : s1 / 8) : std::max<long>(r, 1);
   const double* data = static_cast<const double*>(a.data());
