@@ -63,3 +63,48 @@ class LqrConsensusController:
 
     def __call__(self, states, leader):
         return self._f(states, leader)
+
+
+
+
+class IsmcNetwork:
+    """Chapter 2's event-triggered integral sliding-mode scaled consensus, N agents.
+
+    gains: IsmcGains (``concord.design.theorem_2_1(...).gains`` or
+    ``concord.gains.load``); adjacency: N×N (a_ij > 0: i receives from j;
+    symmetric = undirected); scales: α_1 … α_N; omega Ω (m×m), boundary_layer φ
+    and disturbance_bound ω̄ of (2.28) (defaults: the thesis scenario's choices,
+    problems/data/thesis_ch2.yaml); max_delay_steps: τ_M in steps (default
+    ⌊gains.tau_max⌋). ``step(x, time_s=0, delay=0)`` takes the states (n×N),
+    runs every agent's event decision (2.10) and then (2.28), and returns u
+    (m×N); ``transmitted`` says who sent this step, ``status`` how it went.
+    """
+
+    def __init__(self, gains, adjacency, scales, omega=None, boundary_layer=1.0, disturbance_bound=1.0,
+                 max_delay_steps=None, periodic=False):
+        from .gains import IsmcGains as _G
+        if not isinstance(gains, _G):
+            raise TypeError(f"gains must be IsmcGains, got {type(gains).__name__}")
+        m = gains.B.shape[1]
+        if omega is None:
+            omega = 0.2 * np.eye(m)
+        if max_delay_steps is None:
+            max_delay_steps = int(np.floor(gains.tau_max))
+        if not isinstance(max_delay_steps, (int, np.integer)) or isinstance(max_delay_steps, bool):
+            raise TypeError("max_delay_steps must be an int")
+        self._n = _o.IsmcNetwork(gains, adjacency, scales, omega, boundary_layer, disturbance_bound,
+                                 int(max_delay_steps), bool(periodic))
+
+    def step(self, x, time_s=0.0, delay=0.0):
+        return self._n.step(x, float(time_s), float(delay))
+
+    @property
+    def transmitted(self):
+        return np.array(self._n.transmitted, dtype=bool)
+
+    @property
+    def status(self):
+        return self._n.status
+
+    def reset(self):
+        self._n.reset()

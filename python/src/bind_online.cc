@@ -12,11 +12,14 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <memory>
 
 #include "bindings.h"
 #include "concord/gains/gains.h"
 #include "concord/models/graph.h"
+#include "concord/online/ismc_scaled_consensus_controller.h"
 #include "concord/online/lqr_consensus_controller.h"
+#include "concord/online/message_board.h"
 #include "concord/online/single_integrator_barrier.h"
 #include "concord/online/zbf_qp_controller.h"
 #include "concord/problems/command_line_contract.h"
@@ -259,6 +262,90 @@ class LqrConsensus {
   std::vector<Eigen::Vector2d> u_;
 };
 
+// ---- Chapter 2: event-triggered ISMC scaled consensus from its gains ---------
+
+// N agents' controllers (2.10), (2.28) with the gains of an IsmcGains and one
+// message board: step(x) runs every agent's event decision (Observe, then
+// Post) and then every Step, as examples/chapter2_ismc.cc does.
+class IsmcNetwork {
+ public:
+  IsmcNetwork(const gains::IsmcGains& g, py::handle adjacency, py::handle scales, py::handle omega,
+              py::handle boundary_layer, py::handle disturbance_bound, int max_delay_steps, bool periodic) {
+    const MatrixArg A(adjacency, "adjacency");
+    if (A.rows() != A.cols() || A.rows() < 1)
+      throw ArgValueError("adjacency must be N×N with N ≥ 1, got " + std::to_string(A.rows()) + "×" +
+                          std::to_string(A.cols()));
+    n_ = static_cast<int>(A.rows());
+    const Eigen::VectorXd alpha = VectorArg(scales, "scales", n_);
+    if (max_delay_steps < 0) throw ArgValueError("max_delay_steps must be ≥ 0, got " + std::to_string(max_delay_steps));
+    const bool directed = !A.ref().isApprox(A.ref().transpose(), 0.0);  // exactly symmetric: undirected
+    graph_ = models::Graph::FromAdjacency(A.ref(), directed);
+    online::IsmcScaledConsensusOptions o;
+    o.model.A = g.A, o.model.A_d = g.Ad, o.model.B = g.B, o.model.D = g.D;
+    o.M = g.M, o.K = g.K, o.Psi = g.Psi, o.epsilon = g.epsilon;
+    const long m = static_cast<long>(g.B.cols());
+    o.Omega = MatrixArg(omega, "omega", m, m).ref();
+    o.boundary_layer = ScalarArg(boundary_layer, "boundary_layer", /*positive=*/true);
+    o.disturbance_bound = ScalarArg(disturbance_bound, "disturbance_bound", false, /*non_negative=*/true);
+    o.scales = alpha;
+    o.max_delay_steps = max_delay_steps;
+    o.periodic = periodic;
+    ctl_.resize(n_);
+    for (int i = 0; i < n_; ++i) {
+      o.agent_index = i;
+      if (ctl_[i].Setup(o) != Status::kSolved) throw ArgValueError(ctl_[i].message());
+    }
+    board_ = std::make_unique<online::MessageBoard>(graph_, static_cast<int>(g.A.rows()));
+    u_.assign(n_, Eigen::VectorXd::Zero(m));
+    transmitted_.assign(n_, 0);
+    nx_ = static_cast<long>(g.A.rows());
+    nu_ = m;
+  }
+
+  // u (m×N) for the states x (n×N) at step time t with the delay d(k) ≥ 0.
+  py::array_t<double> Step(py::handle x_obj, double time_s, double delay) {
+    const MatrixArg x(x_obj, "x", nx_, n_);
+    if (!std::isfinite(delay) || delay < 0.0)
+      throw ArgValueError("delay must be finite and ≥ 0, got " + std::to_string(delay));
+    const Eigen::MatrixXd X = x.ref();  // column i: agent i's state, contiguous
+    Status worst = Status::kSolved;
+    {
+      py::gil_scoped_release release;
+      for (int i = 0; i < n_; ++i) {  // event decisions (2.10) first, then the exchange
+        Status s = ctl_[i].SetDelay(delay);
+        if (s == Status::kSolved) s = ctl_[i].Observe(X.col(i).data());
+        if (s != Status::kSolved) worst = s;
+        board_->Post(i, ctl_[i]);
+        transmitted_[i] = ctl_[i].transmitted_this_step();
+      }
+      for (int i = 0; i < n_; ++i) {
+        const online::AgentInputs in{.time_s = time_s, .state = X.col(i).data(), .neighbours = board_->neighbours(i)};
+        const Status s = ctl_[i].Step(in, u_[i]);  // (2.28)
+        if (s != Status::kSolved) worst = s;
+      }
+    }
+    last_status_ = worst;
+    Eigen::MatrixXd U(nu_, n_);
+    for (int i = 0; i < n_; ++i) U.col(i) = u_[i];
+    return ToNumpy(U);
+  }
+  std::vector<int> transmitted() const { return std::vector<int>(transmitted_.begin(), transmitted_.end()); }
+  std::string status() const { return StatusWord(last_status_); }
+  void Reset() {
+    for (auto& c : ctl_) c.Reset();
+  }
+
+ private:
+  int n_ = 0;
+  long nx_ = 0, nu_ = 0;
+  models::Graph graph_;
+  std::vector<online::IsmcScaledConsensusController> ctl_;
+  std::unique_ptr<online::MessageBoard> board_;
+  std::vector<Eigen::VectorXd> u_;
+  std::vector<unsigned char> transmitted_;
+  Status last_status_ = Status::kSolved;
+};
+
 }  // namespace
 
 void BindOnline(py::module_& m) {
@@ -282,6 +369,14 @@ void BindOnline(py::module_& m) {
       .def(py::init<const gains::LqrConsensusGains&, py::handle, py::handle, py::handle, bool>(), py::arg("gains"),
            py::arg("adjacency"), py::arg("pinning"), py::arg("offsets"), py::arg("directed"))
       .def("__call__", &LqrConsensus::Call, py::arg("states"), py::arg("leader"));
+  py::class_<IsmcNetwork>(o, "IsmcNetwork")
+      .def(py::init<const gains::IsmcGains&, py::handle, py::handle, py::handle, py::handle, py::handle, int, bool>(),
+           py::arg("gains"), py::arg("adjacency"), py::arg("scales"), py::arg("omega"), py::arg("boundary_layer"),
+           py::arg("disturbance_bound"), py::arg("max_delay_steps"), py::arg("periodic"))
+      .def("step", &IsmcNetwork::Step, py::arg("x"), py::arg("time_s"), py::arg("delay"))
+      .def_property_readonly("transmitted", &IsmcNetwork::transmitted)
+      .def_property_readonly("status", &IsmcNetwork::status)
+      .def("reset", &IsmcNetwork::Reset);
 }
 
 }  // namespace concord::python

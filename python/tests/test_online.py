@@ -130,3 +130,59 @@ def test_lqr_consensus_law_from_its_gains():
         ctrl(x, np.zeros(3))
     with pytest.raises(TypeError, match="gains must be LqrConsensusGains"):
         concord.online.LqrConsensusController({"K": 1}, Adj, b)
+
+
+def test_ismc_network_in_a_python_loop_reproduces_the_command_line(tmp_path):
+    """Chapter 2: the controllers set up from the committed gains file and stepped here, on the
+    plant (2.1) written out in numpy, give the states `concord simulate --gains` writes."""
+    import csv
+    import subprocess
+    import yaml
+    from conftest import TOOL
+    problem = os.path.join(SOURCE_DIR, "problems", "data", "thesis_ch2.yaml")
+    gains_path = os.path.join(SOURCE_DIR, "examples", "data", "chapter2_gains.json")
+    p = subprocess.run([TOOL, "simulate", problem, "--gains", gains_path, "--out", str(tmp_path), "--json"],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    with open(tmp_path / "x.csv", newline="") as f:
+        rows = list(csv.reader(f))[1:]
+    X_cli = np.array([[float(v) for v in r[1:]] for r in rows])  # steps+1 × 2N
+    with open(problem) as f:
+        spec = yaml.safe_load(f)
+    g = concord.gains.load(gains_path)
+    N = len(spec["agents"])
+    Adj = np.zeros((N, N))
+    for i, j in spec["graph"]["edges"]:
+        Adj[i, j] = Adj[j, i] = 1.0
+    c = spec["controller"]
+    net = concord.online.IsmcNetwork(g, Adj, c["scales"], omega=c["Omega"], boundary_layer=c["phi"],
+                                     disturbance_bound=c["disturbance_bound"], max_delay_steps=1)
+    A, Ad, B, D = (np.array(spec["model"][k]) for k in ("A", "Ad", "B", "D"))
+    x = np.array([a["x0"] for a in spec["agents"]], dtype=float).T  # 2×N
+    history = [x.copy(), x.copy()]  # x(k) = x(0) for k < 0 (history_value)
+    T = spec["time"]["step_s"]
+    traj = [x.T.reshape(-1).copy()]
+    sent = 0
+    for k in range(spec["time"]["steps"]):
+        d = abs(np.sin(k))  # d(k) = |sin k| (delay_profile), rounded to {0, 1} steps; w(k) = |sin k|
+        u = net.step(x, time_s=T * k, delay=d)
+        assert net.status == "solved"
+        sent += int(net.transmitted.sum())
+        steps = int(np.floor(d + 0.5))
+        x_delayed = history[-1 - steps]
+        x = A @ x + Ad @ x_delayed + B @ u + D * d  # (2.1)
+        history = [history[-1], x.copy()]
+        traj.append(x.T.reshape(-1).copy())
+    X = np.array(traj)
+    assert X.shape == X_cli.shape
+    np.testing.assert_allclose(X, X_cli, rtol=0, atol=1e-12)
+    with open(tmp_path / "events.csv", newline="") as f:
+        events = list(csv.reader(f))[1:]  # one row (t, agent) per transmission (2.10)
+    assert sent == len(events) > 0
+    with pytest.raises(TypeError, match="gains must be IsmcGains"):
+        concord.online.IsmcNetwork(concord.design.lqr_consensus(
+            os.path.join(SOURCE_DIR, "problems", "data", "thesis_ch6.yaml")).gains, Adj, c["scales"])
+    with pytest.raises(ValueError, match=r"x must be 2×6, got 2×5"):
+        net.step(np.zeros((2, 5)))
+    with pytest.raises(ValueError, match="scales must have 6 entries"):
+        concord.online.IsmcNetwork(g, Adj, [1.0, 2.0])
