@@ -55,6 +55,16 @@ if(CONCORD_BUILD_TESTS)
       "CONCORD_DATA_DIR=${CONCORD_DATA_DIR}"
       "CONCORD_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
       "PYTHONDONTWRITEBYTECODE=1")
+  if(CONCORD_SANITIZE)
+    # An instrumented extension in the plain interpreter: the sanitizer runtimes
+    # first, and no leak report at exit (the interpreter keeps what it allocated).
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(concord_python_preload "${asan}:${ubsan}")
+    list(APPEND concord_python_env "LD_PRELOAD=${concord_python_preload}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
   file(GLOB concord_python_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py")
   foreach(t IN LISTS concord_python_tests)
     get_filename_component(stem ${t} NAME_WE)
@@ -76,6 +86,7 @@ if(CONCORD_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -DCONCORD_BINARY_DIR=${PROJECT_BINARY_DIR}
                    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
                    -DPYTHON=${Python3_EXECUTABLE} -DSITE_DIR=${CONCORD_PYTHON_INSTALL_DIR}
+                   "-DPRELOAD=${concord_python_preload}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/RunInstallImport.cmake)
   set_tests_properties(python.install_import PROPERTIES LABELS python TIMEOUT 600)
 endif()
