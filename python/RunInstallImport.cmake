@@ -16,6 +16,7 @@ endif()
 execute_process(
   COMMAND ${PYTHON} -c
     "import concord, os; p = os.path.realpath(concord.__file__); assert p.startswith(os.path.realpath('${prefix}')), p; K, S, E = concord.lqr([[0.0, 1.0], [0.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0], [0.0, 1.0]], [[1.0]]); assert abs(K[0, 0] - 1.0) < 1e-9, K; print('installed concord', concord.__version__, 'at', p)"
+  WORKING_DIRECTORY "${WORK_DIR}"  # not the build tree's python/, which holds a concord/ too
   RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "importing the installed concord failed (${rc})")

@@ -204,10 +204,12 @@ void SingleIntegratorBarrierCertificate::Check(std::span<const Eigen::Vector2d> 
   std::vector<Eigen::Triplet<double>> t;
   std::vector<double> lower, upper;
   const int m = rows_.CentralizedRows(x, zeros_, t, lower, upper);
-  std::vector<double> lhs(m, 0.0);
+  std::vector<double> lhs(m, 0.0), scale(m, 0.0);
   std::vector<int> entries(m, 0);
   for (const Eigen::Triplet<double>& e : t) {
-    lhs[e.row()] += e.value() * u[e.col() / 2][e.col() % 2];
+    const int i = e.col() / 2, c = e.col() % 2;
+    lhs[e.row()] += e.value() * u[i][c];
+    scale[e.row()] += std::abs(e.value()) * (std::abs(u[i][c]) + std::abs(clipped_[i][c]));
     ++entries[e.row()];
   }
   const double wall_gain = options_.boundary_gain_factor * options_.barrier_gain;
@@ -225,7 +227,11 @@ void SingleIntegratorBarrierCertificate::Check(std::span<const Eigen::Vector2d> 
     }
     // In rps' units: its pair rows are twice these (−2Δpᵀ(u_i − u_j) ≤ γh³).
     const double excess = (pair ? 2.0 : 1.0) * (lhs[k] - upper[k]);
-    if (excess > 0.0) ++d.violations, d.max_violation = std::max(d.max_violation, excess);
+    d.max_violation = std::max(d.max_violation, excess);
+    // Beyond the rounding of a double-precision solve of the row at the data's scale.
+    const double rounding =
+        16.0 * std::numeric_limits<double>::epsilon() * (pair ? 2.0 : 1.0) * (std::abs(upper[k]) + scale[k]);
+    if (excess > rounding) ++d.violations;
   }
 }
 

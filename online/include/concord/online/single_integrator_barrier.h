@@ -97,7 +97,11 @@ struct SingleIntegratorBarrierDiagnostics {
   double min_barrier = std::numeric_limits<double>::infinity();
   double min_wall_barrier = std::numeric_limits<double>::infinity();  // min h_w over the wall rows
   // max over every pair and wall row formed of (aᵀu − b)₊ at the answer, in
-  // rps' form of the rows (−2Δp_ijᵀ(u_i − u_j) ≤ γh_ij³), and how many rows have aᵀu > b
+  // rps' form of the rows (−2Δp_ijᵀ(u_i − u_j) ≤ γh_ij³), and how many rows
+  // exceed b by more than the rounding of a double-precision solve of the row,
+  // 16ε(|b| + Σ_k |a_k|(|u_k| + |ĉ_k|)) (the centralized rows are solved
+  // tightened, so there max_violation is 0; a per-agent solve meets its active
+  // rows with equality, to that rounding)
   double max_violation = 0.0;
   int violations = 0;
   double objective = 0.0;  // Σ_i ‖u_i − ĉ_i‖² (rps' objective without its constant)
