@@ -33,9 +33,11 @@
 //    is feasible, so ‖u_i − ĉ_i‖ ≤ ‖ĉ_i‖ ≤ m) and R = R(2√2 m). The answer is
 //    feasible but not the joint optimum (the split is fixed).
 //
-// Setup() checks the options and allocates; Apply() allocates in the
-// centralized mode (the sparse QP; it throws nothing but std::bad_alloc) and
-// returns a status.
+// Setup() checks the options and allocates; Apply() allocates too (the rows
+// of the centralized QP, and the rows its diagnostics re-check in either mode:
+// this is a filter called per step from Python, not the embedded
+// allocation-free path, which is ZbfQpController::Step()). It throws nothing
+// but std::bad_alloc and returns a status.
 
 #include <Eigen/Core>
 #include <limits>
