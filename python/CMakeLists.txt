@@ -26,7 +26,7 @@ target_link_libraries(concord_python PRIVATE concord::problems concord::design c
 set_target_properties(concord_python PROPERTIES
   OUTPUT_NAME _concord
   LIBRARY_OUTPUT_DIRECTORY "${concord_python_build_dir}"
-  # Installed: site-packages/concord/ → ../../../ is <prefix>/<libdir>.
+  # Installed in <prefix>/<libdir>/pythonX.Y/site-packages/concord/: three levels up is <prefix>/<libdir>.
   INSTALL_RPATH "$ORIGIN/../../..")
 target_compile_definitions(concord_python PRIVATE CONCORD_VERSION="${PROJECT_VERSION}")
 

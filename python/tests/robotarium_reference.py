@@ -13,7 +13,7 @@ norm ≤ magnitude_limit; then the dense QP
 
 over all C(N, 2) pair rows, solved by cvxopt — at rps' tolerances
 (reltol = feastol = 1e-2) by default, or at tight ones for the exact optimum.
-Used by python/tests/test_robotarium.py and bench/robotarium_barrier.py.
+Used by python/tests/test_robotarium.py and bench/python_door.py.
 """
 
 import numpy as np
