@@ -14,6 +14,7 @@
 #include "bindings.h"
 #include "concord/design/gains_writer.h"
 #include "concord/gains/gains_file.h"
+#include "concord/io/input_file.h"
 #include "concord/problems/problem_loader.h"
 #include "concord/problems/progress_reporter.h"
 #include "concord/problems/scenario_registry.h"
@@ -53,42 +54,28 @@ py::array_t<std::complex<double>> ComplexVector(const Eigen::VectorXcd& v) {
 
 template <class Gains>
 [[noreturn]] void ThrowReadError(const gains::GainsReadResult<Gains>& r, const std::string& path) {
-  const std::string text = "gains file '" + path + "': " + gains::GainsStatusWord(r.status) +
-                           (r.field.empty() ? "" : " at " + r.field) + ": " + r.message;
-  if (r.status == gains::GainsStatus::kUnreadable) throw py::value_error(text);
-  throw py::value_error(text);
+  throw py::value_error("gains file '" + path + "': " + gains::GainsStatusWord(r.status) +
+                        (r.field.empty() ? "" : " at " + r.field) + ": " + r.message);
 }
 
-// The controller kind a gains file declares ("" when it cannot tell).
-std::string DeclaredKind(const std::string& text) {
-  const nlohmann::json j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (!j.is_object() || !j.contains("controller_kind") || !j["controller_kind"].is_string()) return "";
-  return j["controller_kind"].get<std::string>();
-}
-
+// Reads the file within the readers' limits (io::ReadInputFile: InputError →
+// ValueError), then lets the one reader tell the kind: a Chapter 6 file, else
+// a Chapter 2 one (whose refusal is then the message). No JSON is parsed here.
 py::object LoadGains(const std::string& path) {
-  std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw py::value_error("gains file '" + path + "': unreadable: cannot open it");
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-  if (DeclaredKind(text) == gains::kLqrConsensusKind) {
-    gains::GainsReadResult<gains::LqrConsensusGains> r;
-    {
-      py::gil_scoped_release release;
-      r = gains::ReadLqrConsensusGainsFile(path);
-    }
-    if (!r.certified()) ThrowReadError(r, path);
-    return py::cast(r.gains);
-  }
-  gains::GainsReadResult<gains::IsmcGains> r;  // also the error of a file of no known kind
+  const std::string text = io::ReadInputFile(path, "gains file");
+  gains::GainsReadResult<gains::LqrConsensusGains> lqr;
+  gains::GainsReadResult<gains::IsmcGains> ismc;
   {
     py::gil_scoped_release release;
-    r = gains::ReadIsmcGainsFile(path);
+    lqr = gains::ParseLqrConsensusGains(text);
+    if (lqr.status == gains::GainsStatus::kWrongKind) ismc = gains::ParseIsmcGains(text);
   }
-  if (!r.certified()) ThrowReadError(r, path);
-  return py::cast(r.gains);
+  if (lqr.status != gains::GainsStatus::kWrongKind) {
+    if (!lqr.certified()) ThrowReadError(lqr, path);
+    return py::cast(lqr.gains);
+  }
+  if (!ismc.certified()) ThrowReadError(ismc, path);
+  return py::cast(ismc.gains);
 }
 
 // A problem from a path or from text (JSON of a dict), with --set overrides.

@@ -144,8 +144,14 @@ def test_gains_refused_files(ch6_cli, tmp_path):
         json.dump(bad, f)
     with pytest.raises(ValueError, match="digest"):
         concord.gains.load(p)
-    with pytest.raises(ValueError, match="unreadable"):
+    with pytest.raises(ValueError, match="cannot read the gains file .*missing.json"):
         concord.gains.load(tmp_path / "missing.json")
+    with pytest.raises(ValueError, match="larger than the limit"):  # read within the readers' limits
+        concord.gains.load("/dev/zero")
+    deep = tmp_path / "deep.json"
+    deep.write_text("[" * 100000)
+    with pytest.raises(ValueError, match="nested more than"):
+        concord.gains.load(deep)
     p2 = tmp_path / "not.json"
     p2.write_text("{ not json")
     with pytest.raises(ValueError, match="not_json"):
