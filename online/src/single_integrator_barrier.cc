@@ -228,6 +228,7 @@ void SingleIntegratorBarrierCertificate::Check(std::span<const Eigen::Vector2d> 
     // In rps' units: its pair rows are twice these (−2Δpᵀ(u_i − u_j) ≤ γh³).
     const double excess = (pair ? 2.0 : 1.0) * (lhs[k] - upper[k]);
     d.max_violation = std::max(d.max_violation, excess);
+    d.min_slack = std::min(d.min_slack, -excess);
     // Beyond the rounding of a double-precision solve of the row at the data's scale.
     const double rounding =
         16.0 * std::numeric_limits<double>::epsilon() * (pair ? 2.0 : 1.0) * (std::abs(upper[k]) + scale[k]);

@@ -20,7 +20,7 @@ Differences from rps, by design (docs/python.md):
 * ``dxi`` is not modified in place (rps scales its argument's columns).
 
 ``f(dxi, x, diagnostics=True)`` returns ``(u, dict)`` with the status, the
-minimum barrier value, the violations, the repairs; ``f.last_diagnostics``
+minimum barrier value and slack, the violations, the repairs; ``f.last_diagnostics``
 keeps the last call's dict either way.
 """
 

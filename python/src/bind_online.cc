@@ -112,6 +112,7 @@ class BarrierCertificate {
     r["min_wall_barrier"] = d.min_wall_barrier;
     r["max_violation"] = d.max_violation;
     r["violations"] = d.violations;
+    r["min_slack"] = d.min_slack;
     r["objective"] = d.objective;
     r["qp_iterations"] = d.qp_iterations;
     r["infeasible"] = d.infeasible;

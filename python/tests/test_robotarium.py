@@ -26,6 +26,14 @@ def test_centralized_matches_exact_qp_and_every_pair_holds(N, seed):
     u, d = f(dxi, x, diagnostics=True)
     assert u.shape == (2, N) and u.dtype == np.float64
     assert d["status"] == "solved", d
+    # The diagnostics: the smallest barrier value and slack over the rows formed, from here.
+    A, b = ref.constraint_rows(x, GAMMA, RADIUS)
+    slack = b - A @ np.reshape(u, -1, order="F")
+    iu, ju = np.triu_indices(N, 1)
+    h = np.sum((x[:, iu] - x[:, ju]) ** 2, axis=0) - RADIUS**2
+    assert d["min_barrier"] == pytest.approx(h.min(), rel=1e-12)
+    assert d["min_slack"] == pytest.approx(slack.min(), rel=1e-6, abs=1e-12)
+    assert d["violations"] == 0 and d["max_violation"] == 0.0
     # Every pair constraint of all C(N, 2), evaluated here, holds — strictly
     # (the centralized QP solves its rows tightened by 1e-9·(1 + |b|)).
     worst, count = pair_check(u, x, strict=True)

@@ -106,6 +106,9 @@ struct SingleIntegratorBarrierDiagnostics {
   // rows with equality, to that rounding)
   double max_violation = 0.0;
   int violations = 0;
+  // min over the same rows of the slack b − aᵀu in rps' form (≥ 0: met; the
+  // rows that bind have slack ≈ 0; +∞ when no row was formed)
+  double min_slack = std::numeric_limits<double>::infinity();
   double objective = 0.0;  // Σ_i ‖u_i − ĉ_i‖² (rps' objective without its constant)
   int qp_iterations = 0;   // centralized: interior-point iterations over the passes
   // Distributed: agents whose QP (6.24) was infeasible, repaired, left on the fallback.
