@@ -43,11 +43,13 @@ def read_csv(path):
     return rows[0], rows[1:]
 
 
-def test_chapter6_equals_the_command_line(tmp_path):
+def test_chapter6_equals_the_command_line(tmp_path, monkeypatch):
     code, summary = cli_simulate(CH6, tmp_path / "cli", ["time.horizon_s=2"])
-    before = set(os.listdir(tempfile.gettempdir()))
+    scratch = tmp_path / "scratch"  # a temporary folder of its own (the shared /tmp changes under other runs)
+    scratch.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(scratch))
     r = concord.simulate(CH6, set={"time.horizon_s": 2})
-    assert set(os.listdir(tempfile.gettempdir())) <= before  # nothing left behind
+    assert os.listdir(scratch) == []  # nothing left behind
     assert r.exit_code == code
     assert strip_timing(r.summary) == strip_timing(summary)
     assert r["controller_kind"] == "lqr_zbf_qp" and r.out is None
