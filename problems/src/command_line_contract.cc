@@ -44,6 +44,28 @@ std::string_view StatusWordRiccati(Status s) {
   return "numerical_failure";
 }
 
+std::string_view StatusWordQp(Status s) {
+  switch (s) {
+    case Status::kSolved:
+      return "solved";
+    case Status::kSolvedInaccurate:
+      return "inaccurate";
+    case Status::kPrimalInfeasible:
+      return "infeasible";
+    case Status::kDualInfeasible:
+      return "dual_infeasible";
+    case Status::kNoStabilizingSolution:
+      return "no_stabilizing_solution";
+    case Status::kIterationLimit:
+      return "iteration_limit";
+    case Status::kNumericalFailure:
+      return "numerical_failure";
+    case Status::kInvalidInput:
+      return "invalid_input";
+  }
+  return "numerical_failure";
+}
+
 std::string_view StatusWordDesign(Status s) {
   switch (s) {
     case Status::kSolved:

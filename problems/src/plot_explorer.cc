@@ -4,23 +4,13 @@
 #include <cmath>
 #include <sstream>
 
+#include "internal/js_string.h"
+
 namespace concord::problems {
 
 namespace {
 
-std::string JsString(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '<') {  // never "</script>" inside a script
-      out += "\\u003c";
-      continue;
-    }
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
-  }
-  return out + "\"";
-}
+using internal::JsString;
 
 void Numbers(std::ostringstream& s, const std::vector<double>& v, size_t n) {
   s << "[";

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "internal/js_string.h"
+
 namespace concord::problems {
 
 namespace {
@@ -15,19 +17,7 @@ void Coordinate(std::ostringstream& s, double v, double resolution) {
   s << (std::abs(r) < 0.5 * resolution ? 0.0 : r);
 }
 
-std::string JsString(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (c == '<') {  // never "</script>" inside a script
-      out += "\\u003c";
-      continue;
-    }
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
-  }
-  return out + "\"";
-}
+using internal::JsString;
 
 }  // namespace
 

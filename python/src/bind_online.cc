@@ -28,27 +28,7 @@
 namespace concord::python {
 namespace {
 
-std::string StatusWord(Status s) {
-  switch (s) {
-    case Status::kSolved:
-      return "solved";
-    case Status::kSolvedInaccurate:
-      return "inaccurate";
-    case Status::kPrimalInfeasible:
-      return "infeasible";
-    case Status::kDualInfeasible:
-      return "dual_infeasible";
-    case Status::kNoStabilizingSolution:
-      return "no_stabilizing_solution";
-    case Status::kIterationLimit:
-      return "iteration_limit";
-    case Status::kNumericalFailure:
-      return "numerical_failure";
-    case Status::kInvalidInput:
-      return "invalid_input";
-  }
-  return "unknown";
-}
+std::string StatusWord(Status s) { return std::string(problems::StatusWordQp(s)); }
 
 // ---- the Robotarium's barrier certificate ----------------------------------
 

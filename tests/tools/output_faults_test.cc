@@ -116,15 +116,21 @@ class Unprivileged {
   std::string prefix_;
 };
 
+// A folder in `as`'s outputs that its runner may read but not write.
+fs::path ReadOnlyFolder(const Unprivileged& as) {
+  const fs::path ro = as.Outputs() / "ro";
+  fs::create_directories(ro);
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                          fs::perms::others_read | fs::perms::others_exec);
+  return ro;
+}
+
 TEST(OutputFaults, ReadOnlyFolderIsExitOneAndLeavesNothing) {
   const Unprivileged as(Scratch("read_only"), SourcePath("problems/data/thesis_ch6.yaml"));
   // The runner can do what the test needs: read its problem and list its outputs.
   const auto probe = RunCommand(as.Command("inspect " + Quote(as.Problem().string()) + " --json"));
   ASSERT_EQ(probe.exit_code, 0) << probe.err;
-  const fs::path ro = as.Outputs() / "ro";
-  fs::create_directories(ro);
-  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
-                          fs::perms::others_read | fs::perms::others_exec);
+  const fs::path ro = ReadOnlyFolder(as);
   const std::string problem = Quote(as.Problem().string());
   const auto sim = RunCommand(
       as.Command("simulate " + problem + " --set time.horizon_s=0.2 --json --out " + Quote((ro / "run").string())));
@@ -157,10 +163,7 @@ TEST(OutputFaults, FileSizeLimitIsExitOneAndLeavesNoPartialFile) {
 // the file back before the rename (concord/mat/mat_file.h).
 TEST(OutputFaults, ReadOnlyFolderIsExitOneForMatFilesAndLeavesNothing) {
   const Unprivileged as(Scratch("read_only_mat"), SourcePath("problems/data/thesis_ch6.yaml"));
-  const fs::path ro = as.Outputs() / "ro";
-  fs::create_directories(ro);
-  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
-                          fs::perms::others_read | fs::perms::others_exec);
+  const fs::path ro = ReadOnlyFolder(as);
   const std::string problem = Quote(as.Problem().string());
   const auto sim = RunCommand(
       as.Command("simulate " + problem + " --set time.horizon_s=0.2 --format mat --json --out " + Quote(ro.string())));

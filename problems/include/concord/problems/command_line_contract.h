@@ -24,6 +24,10 @@ namespace concord::problems {
 std::string_view StatusWordSdp(Status s);      // `concord sdp`
 std::string_view StatusWordRiccati(Status s);  // `concord riccati`
 std::string_view StatusWordDesign(Status s);   // `concord design`, per condition
+// The online QPs' diagnostics (the Python door): solved, inaccurate,
+// infeasible, dual_infeasible, no_stabilizing_solution, iteration_limit,
+// numerical_failure, invalid_input.
+std::string_view StatusWordQp(Status s);
 
 // 0 for a definite answer (optimum, solution, or proof of infeasibility / no
 // stabilising solution), 1 for no definite answer, 2 for bad input.
