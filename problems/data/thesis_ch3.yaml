@@ -62,3 +62,15 @@ thesis_claims:
     concord: simulation.hysteresis_assumption_holds
     evidence: [simulation.hysteresis_c_greater_than_H]
     note: "c = [0.5 0.6 0.4 0.7], H = [1 1 0.9 0.8] as printed (docs/thesis_notes.md, Ch. 3: c_i < H_i)."
+  - id: fewer_updates
+    section: "3.5"
+    equation: "(3.29)"
+    statement: "the triggering events of Figure 3.8 are considerably fewer controller updates than periodic sampling"
+    value: 1.0
+    relation: below
+    concord: simulation.update_ratio
+    evidence: [simulation.events_per_agent, simulation.total_events, simulation.min_inter_event_time_s]
+    note: >-
+      The thesis prints no count (Figure 3.8 only) and no sampling period. The ratio is the events over the
+      updates of periodic sampling at 1 ms (controller.periodic_period_s, a choice), so below 1 means fewer
+      updates; "considerably" is not a number, and the claim is judged on the side it states.
