@@ -144,13 +144,19 @@ TEST(OutputFaults, ReadOnlyFolderIsExitOneAndLeavesNothing) {
   fs::permissions(ro, fs::perms::owner_all);
 }
 
+// `concord simulate thesis_ch6.yaml ARGS --json --out OUT` under a 16 KiB
+// file-size limit (ulimit -f 16).
+testing::CommandOutput SimulateUnderFileSizeLimit(const fs::path& out, const std::string& args) {
+  return RunCommand("bash -c " +
+                    Quote("ulimit -f 16; exec " + Quote(CONCORD_TOOL) + " simulate " +
+                          SourcePath("problems/data/thesis_ch6.yaml") + " " + args + " --json --out " + out.string()));
+}
+
 TEST(OutputFaults, FileSizeLimitIsExitOneAndLeavesNoPartialFile) {
   const fs::path d = Scratch("file_size");
   const fs::path out = d / "run";
   // 16 KiB: the summary and the barrier series fit, the 2 s of states (about 40 KB) do not.
-  const auto r = RunCommand("bash -c " + Quote("ulimit -f 16; exec " + Quote(CONCORD_TOOL) + " simulate " +
-                                               SourcePath("problems/data/thesis_ch6.yaml") +
-                                               " --set time.horizon_s=2 --json --out " + out.string()));
+  const auto r = SimulateUnderFileSizeLimit(out, "--set time.horizon_s=2");
   EXPECT_TRUE(testing::IsRunTimeFaultAnswer(r, "File too large"));
   ASSERT_TRUE(fs::is_directory(out));
   EXPECT_TRUE(NoTemporaryFiles(out));
@@ -179,9 +185,7 @@ TEST(OutputFaults, FileSizeLimitWithMatSeriesIsExitOneAndLeavesNoPartialFile) {
   const fs::path d = Scratch("file_size_mat");
   const fs::path out = d / "run";
   // 16 KiB: the barrier series fits compressed, 20 s of states (about 100 KB compressed) do not.
-  const auto r = RunCommand("bash -c " + Quote("ulimit -f 16; exec " + Quote(CONCORD_TOOL) + " simulate " +
-                                               SourcePath("problems/data/thesis_ch6.yaml") +
-                                               " --set time.horizon_s=20 --format mat --json --out " + out.string()));
+  const auto r = SimulateUnderFileSizeLimit(out, "--set time.horizon_s=20 --format mat");
   EXPECT_TRUE(testing::IsRunTimeFaultAnswer(r, "File too large"));
   EXPECT_TRUE(testing::IsRunTimeFaultAnswer(r, "states.mat"));
   ASSERT_TRUE(fs::is_directory(out));
