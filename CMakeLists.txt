@@ -161,7 +161,8 @@ if(CONCORD_BUILD_TESTS)
     CONCORD_DATA_DIR="${CONCORD_DATA_DIR}"
     CONCORD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     CONCORD_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
-    CONCORD_TOOL="$<TARGET_FILE:concord>")
+    CONCORD_TOOL="$<TARGET_FILE:concord>"
+    CONCORD_BUILD_TYPE="$<CONFIG>")
   # A test may size its work for the sanitizer build (e.g. Chapter 5's horizons).
   if(CONCORD_SANITIZE)
     target_compile_definitions(concord_test_support PUBLIC CONCORD_SANITIZE_BUILD=1)

@@ -69,6 +69,7 @@ const std::map<std::string, Reference>& References() {
 // Independent checks of a result (dense, not using the solver's helpers).
 struct Check {
   double err1, err5, err6, lmin_X, lmin_Z;
+  double norm_Z;  // max_b ‖Z_b‖₂
 };
 Check Recheck(const SdpProblem& p, const SdpResult& r) {
   Check c{};
@@ -76,6 +77,7 @@ Check Recheck(const SdpProblem& p, const SdpResult& r) {
   Eigen::VectorXd res(m);
   double f0x = 0.0, xz = 0.0;
   c.lmin_X = c.lmin_Z = INFINITY;
+  c.norm_Z = 0.0;
   std::vector<Eigen::MatrixXd> Z(p.num_blocks());
   for (int b = 0; b < p.num_blocks(); ++b) {
     Z[b] = -p.DenseBlock(0, b);
@@ -83,7 +85,9 @@ Check Recheck(const SdpProblem& p, const SdpResult& r) {
     f0x += (p.DenseBlock(0, b).array() * r.X[b].array()).sum();
     xz += (Z[b].array() * r.X[b].array()).sum();
     c.lmin_X = std::min(c.lmin_X, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(r.X[b]).eigenvalues()(0));
-    c.lmin_Z = std::min(c.lmin_Z, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Z[b]).eigenvalues()(0));
+    const Eigen::VectorXd ez = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Z[b]).eigenvalues();
+    c.lmin_Z = std::min(c.lmin_Z, ez(0));
+    c.norm_Z = std::max(c.norm_Z, ez.cwiseAbs().maxCoeff());
   }
   for (int i = 1; i <= m; ++i) {
     double s = 0.0;
@@ -127,11 +131,16 @@ TEST_P(WellPosed, OptimalWithinOneMillionthOfTheReference) {
   EXPECT_LE(rel, 1e-6) << name << " objective " << r.primal_objective << " vs " << against;
   // DIMACS errors recomputed here, independently of the solver.
   const Check c = Recheck(p, r);
+  std::printf("[sdplib] %-9s recheck: λmin(X) %.3g, λmin(Z) %.3g, ‖Z‖₂ %.3g\n", name.c_str(), c.lmin_X, c.lmin_Z,
+              c.norm_Z);
   EXPECT_LE(c.err1, 1e-7);
   EXPECT_LE(std::abs(c.err5), 1e-7);
   EXPECT_LE(std::abs(c.err6), 1e-7);
   EXPECT_GE(c.lmin_X, -1e-12);
-  EXPECT_GT(c.lmin_Z, 0.0);
+  // Z = Σ y_i F_i − F_0 recomputed from the returned y: positive definite
+  // up to the rounding of that sum (the solver's own iterate is interior; gpp100
+  // gives λ_min = −1.9e-11 in the sanitizer build, whose code rounds differently).
+  EXPECT_GT(c.lmin_Z, -1e-13 * std::max(1.0, c.norm_Z)) << "λ_min(Z) " << c.lmin_Z << ", ‖Z‖₂ " << c.norm_Z;
   EXPECT_NEAR(c.err1, r.dimacs.err[0], 1e-9);
   EXPECT_NEAR(c.err5, r.dimacs.err[4], 1e-9);
 }

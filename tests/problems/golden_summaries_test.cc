@@ -19,6 +19,15 @@
 //    relative, repaired_agent_steps 39066 → 39064; ch6_swap_n1000 min_barrier
 //    +1.6e-15 (rounding: the bound is met at a box side).
 //
+// Bitwise holds for the configuration the numbers were recorded in: a
+// Release build without sanitizers (scripts/test). Another configuration
+// (the ASan + UBSan build is RelWithDebInfo, and instrumented) generates
+// other code, so sums round differently, and the interior-point designs
+// carry those last bits to their stopping tolerance: thesis_ch2's Ψ moved by
+// 4e-9 relative, γ by 5e-13 in the sanitizer build. There a real number may
+// differ by kOtherBuild relative (the SDP solver stops at 1e-8 relative
+// gaps); counts and words must still be the same.
+//
 // Keys the refactoring renamed are mapped (kRenamed); a recorded key that
 // disappeared fails the test unless it is listed in kRemoved with the reason.
 // New keys are allowed (the shared header adds some). The shared header
@@ -75,6 +84,17 @@ const std::map<std::string, Tolerance> kMoved = {
     {"ch6_swap_n100_centralized/", {1e-9, "the centralized QP's factorisation depends on the system BLAS"}},
 };
 
+// Relative difference allowed for a real number outside the recorded configuration.
+constexpr double kOtherBuild = 1e-6;
+
+bool RecordedConfiguration() {
+#ifdef CONCORD_SANITIZE_BUILD
+  return false;
+#else
+  return std::string(CONCORD_BUILD_TYPE) == "Release";
+#endif
+}
+
 json Golden() {
   std::ifstream in(SourcePath("tests/problems/data/golden_summaries.json"));
   return json::parse(in);
@@ -121,6 +141,12 @@ void Compare(const std::string& name, const std::string& path, const json& want,
     if (const Tolerance* tol = MovedTolerance(where)) {
       EXPECT_LE(std::abs(a - b), tol->relative * std::max(1.0, std::abs(a)))
           << where << ": recorded " << want.dump() << ", now " << got.dump() << " (allowed: " << tol->why << ")";
+      return;
+    }
+    if (!RecordedConfiguration() && !(want.is_number_integer() && got.is_number_integer())) {
+      EXPECT_LE(std::abs(a - b), kOtherBuild * std::max(1.0, std::abs(a)))
+          << where << ": recorded " << want.dump() << ", now " << got.dump() << " (a " << CONCORD_BUILD_TYPE
+          << " build other than the recorded one: relative " << kOtherBuild << " allowed)";
       return;
     }
     ADD_FAILURE() << where << ": recorded " << want.dump() << ", now " << got.dump() << " (bitwise expected)";
