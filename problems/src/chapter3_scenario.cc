@@ -36,6 +36,7 @@
 #include "concord/online/adaptive_backstepping_network.h"
 #include "concord/problems/input_error.h"
 #include "concord/problems/scenario.h"
+#include "concord/problems/scenario_controllers.h"
 #include "concord/problems/svg_plot.h"
 
 namespace concord::problems {
@@ -64,6 +65,8 @@ std::shared_ptr<const online::BacksteppingRegressor> ThirdOrderRegressor() {
     phi[1] = q == 3 ? S(sin(x[1])) : C<S>(0.0);
   });
 }
+
+}  // namespace
 
 online::AdaptiveBacksteppingOptions Ch3ControllerOptions(const Problem& p) {
   const nlohmann::json& c = p.controller;
@@ -95,14 +98,8 @@ online::AdaptiveBacksteppingOptions Ch3ControllerOptions(const Problem& p) {
   return o;
 }
 
-struct Ch3Setup {
+std::vector<online::BacksteppingAgentSetup> Ch3AgentSetups(const Problem& p) {
   std::vector<online::BacksteppingAgentSetup> agents;
-  online::AdaptiveBacksteppingNetworkOptions options;
-  std::vector<bool> c_greater_than_H;
-};
-
-Ch3Setup Build(const Problem& p) {
-  Ch3Setup s;
   const online::AdaptiveBacksteppingOptions base = Ch3ControllerOptions(p);
   for (int i = 0; i < p.num_agents(); ++i) {
     const nlohmann::json& a = p.agents[i].parameters;
@@ -116,7 +113,6 @@ Ch3Setup Build(const Problem& p) {
     if (ag.hysteresis.Validate() != Status::kSolved) {
       throw InputError("agents[" + std::to_string(i) + "].hysteresis", "needs a >= 0 and c > 0", a.dump());
     }
-    s.c_greater_than_H.push_back(ag.hysteresis.SatisfiesThesisAssumption());
     if (p.model_kind == "manipulator") {
       models::RoboticManipulatorParameters mp;
       mp.inertia = a["inertia_M"].get<double>();
@@ -140,8 +136,23 @@ Ch3Setup Build(const Problem& p) {
       throw InputError("model.kind", "controller " + std::string(kKind) + " runs manipulator or " + kThirdOrder,
                        p.model_kind);
     }
-    s.agents.push_back(std::move(ag));
+    agents.push_back(std::move(ag));
   }
+  return agents;
+}
+
+namespace {
+
+struct Ch3Setup {
+  std::vector<online::BacksteppingAgentSetup> agents;
+  online::AdaptiveBacksteppingNetworkOptions options;
+  std::vector<bool> c_greater_than_H;
+};
+
+Ch3Setup Build(const Problem& p) {
+  Ch3Setup s;
+  s.agents = Ch3AgentSetups(p);
+  for (const auto& ag : s.agents) s.c_greater_than_H.push_back(ag.hysteresis.SatisfiesThesisAssumption());
   const nlohmann::json& c = p.controller;
   s.options.horizon_s = p.time.horizon_s;
   s.options.record_period_s = p.time.step_s;

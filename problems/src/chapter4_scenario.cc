@@ -42,6 +42,7 @@
 #include "concord/online/rbfnn_fault_tolerant_controller.h"
 #include "concord/problems/input_error.h"
 #include "concord/problems/scenario.h"
+#include "concord/problems/scenario_controllers.h"
 #include "concord/problems/svg_plot.h"
 
 namespace concord::problems {
@@ -50,6 +51,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- setup from the validated problem ---------------------------------------
+
+}  // namespace
 
 online::RbfnnFaultTolerantControllerOptions Ch4ControllerOptions(const Problem& p) {
   const nlohmann::json& c = p.controller;
@@ -82,6 +85,8 @@ online::RbfnnFaultTolerantControllerOptions Ch4ControllerOptions(const Problem& 
   }
   return o;
 }
+
+namespace {
 
 models::NonlinearReactorParameters ReactorParameters(const nlohmann::json& a) {
   models::NonlinearReactorParameters r;

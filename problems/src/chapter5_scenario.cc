@@ -81,6 +81,7 @@
 #include "concord/online/nussbaum_mimo_controller.h"
 #include "concord/problems/input_error.h"
 #include "concord/problems/scenario.h"
+#include "concord/problems/scenario_controllers.h"
 #include "concord/problems/svg_plot.h"
 
 namespace concord::problems {
@@ -99,12 +100,16 @@ std::vector<models::TimeFunction> Bounds(const nlohmann::json& j) {
   return out;
 }
 
-online::NussbaumMimoControllerOptions Ch5ControllerOptions(const Problem& p, int inputs) {
+}  // namespace
+
+bool Ch5IsCase2(const Problem& p) { return p.agents.front().parameters.at("case") == "case2"; }
+
+online::NussbaumMimoControllerOptions Ch5ControllerOptions(const Problem& p) {
   const nlohmann::json& c = p.controller;
   online::NussbaumMimoControllerOptions o;
   o.order = 2;
   o.outputs = kOutputs;
-  o.inputs = inputs;
+  o.inputs = Ch5IsCase2(p) ? 3 : 2;
   o.ka = Bounds(c["k_a"]);
   o.kb = Bounds(c["k_b"]);
   o.ka_bar = JsonToVector(c["k_a_bar"]);
@@ -129,6 +134,8 @@ online::NussbaumMimoControllerOptions Ch5ControllerOptions(const Problem& p, int
   return o;
 }
 
+namespace {
+
 // The network's closed loop.
 class ClosedLoop {
  public:
@@ -136,10 +143,10 @@ class ClosedLoop {
     if (!p.leader || p.leader->signal.size() != kOutputs) {
       throw InputError("leader", "expects a leader y_r(t) with 2 entries", "");
     }
-    case2_ = p.agents.front().parameters.at("case") == "case2";
+    case2_ = Ch5IsCase2(p);
     inputs_ = case2_ ? 3 : 2;
     const int n = p.num_agents();
-    const online::NussbaumMimoControllerOptions o = Ch5ControllerOptions(p, inputs_);
+    const online::NussbaumMimoControllerOptions o = Ch5ControllerOptions(p);
     controllers_.resize(n);
     for (int i = 0; i < n; ++i) {
       const double sign = p.agents[i].parameters.at("gain_sign").get<double>();
