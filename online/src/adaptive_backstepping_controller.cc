@@ -461,11 +461,15 @@ Status AdaptiveBacksteppingController::VirtualControlGradient(int p, const Agent
 }
 
 void AdaptiveBacksteppingController::set_controller_state(const Eigen::Ref<const Eigen::VectorXd>& c) {
-  if (c.size() == state_size_) c_ = c;
+  if (c.size() != state_size_) return;
+  c_ = c;
+  c_dot_.setZero();  // the next Step() starts from c as given (no Euler move)
+  state_given_ = true;
 }
 
 void AdaptiveBacksteppingController::Reset() {
   started_ = false;
+  state_given_ = false;
   t_last_ = 0.0;
   trigger_.Reset();
   c_dot_.setZero();
@@ -475,7 +479,7 @@ void AdaptiveBacksteppingController::Reset() {
 Status AdaptiveBacksteppingController::DoStep(const AgentInputs& in, Eigen::Ref<Eigen::VectorXd> u) {
   const int n = options_.order;
   if (!started_) {
-    InitialControllerState(in.state, c_);
+    if (!state_given_) InitialControllerState(in.state, c_);
     c_dot_.setZero();
     t_last_ = in.time_s;
   } else {

@@ -311,5 +311,31 @@ TEST(AdaptiveBacksteppingController, StepRejectsAMismatchedNeighbourList) {
   EXPECT_EQ(u[0], 0.0);  // safe input before any event
 }
 
+// Step() is forward Euler of ċ between calls, from the state set by
+// set_controller_state() as given (no stale derivative, not the initial state).
+TEST(AdaptiveBacksteppingController, StepIsEulerBetweenCallsFromAStateSetByTheCaller) {
+  Fixture f;
+  Build(f, 2, Manipulator(), 3, 5);
+  const int m = f.controller.controller_state_size();
+  Eigen::VectorXd u(1), c_dot(m), c_dot1(m);
+  AdaptiveBacksteppingEvaluation ev;
+  f.controller.set_controller_state(f.c);  // before the first Step(): used instead of c(0)
+  ASSERT_EQ(f.controller.Step(f.Inputs(0.1), u), Status::kSolved);
+  EXPECT_EQ(f.controller.controller_state(), f.c);
+  ASSERT_EQ(f.controller.Evaluate(f.Inputs(0.1), f.c, c_dot, &ev), Status::kSolved);
+  EXPECT_EQ(f.controller.last_evaluation().v, ev.v);
+  // The next step moves c by Δt·ċ(t_0).
+  ASSERT_EQ(f.controller.Step(f.Inputs(0.15), u), Status::kSolved);
+  const Eigen::VectorXd c1 = f.c + 0.05 * c_dot;
+  EXPECT_LT((f.controller.controller_state() - c1).cwiseAbs().maxCoeff(), 1e-15);
+  // A state set between steps is where the next step evaluates, with no Euler move.
+  const Eigen::VectorXd c2 = f.c.reverse();
+  f.controller.set_controller_state(c2);
+  ASSERT_EQ(f.controller.Step(f.Inputs(0.3), u), Status::kSolved);
+  EXPECT_EQ(f.controller.controller_state(), c2);
+  ASSERT_EQ(f.controller.Evaluate(f.Inputs(0.3), c2, c_dot1, &ev), Status::kSolved);
+  EXPECT_EQ(f.controller.last_evaluation().v, ev.v);
+}
+
 }  // namespace
 }  // namespace concord::online

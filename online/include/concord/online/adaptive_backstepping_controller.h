@@ -62,22 +62,22 @@
 namespace concord::online {
 
 struct AdaptiveBacksteppingOptions {
-  int order = 2;                                         // n, 1 … kBacksteppingMaxOrder (must match the regressors)
-  std::vector<double> k = {0.5, 0.5};                    // k_1 … k_n, each > 0 (1/s)
-  double b_sign = 1.0;                                   // sign(b_i), +1 or −1 (Assumption 3.3)
-  double gamma_theta = 1.0;                              // Γ_i = gamma_theta·I, > 0
-  double gamma_neighbour = 1.0;                          // Γ_ij = gamma_neighbour·I, > 0
-  double gamma_psi = 1.0;                                // γ_i > 0
-  double rho = 0.1;                                      // ρ_i > 0
-  double zeta = 1.0;                                     // ζ_i > 0
-  double eta_initial = 0.2;                              // η_i(0) > 0 (units of α_{i,n}·e_{i,n})
-  double eta_decay_per_s = 0.01;                         // λ ≥ 0 in η_i(t) = η_i(0) e^{−λ t}
-  EventTriggerOptions trigger;                           // δ_i (= σ_i of (3.38)), μ_i, α of (3.29)
-  bool include_auxiliary_derivative = true;              // add (∂α/∂z_i) ż_i (docs/thesis_notes.md); false = as printed
-  std::vector<double> theta_hat0;                        // θ̂_i(0), p_i numbers; empty = zeros
-  double psi_hat0 = 0.0;                                 // ψ̂_i(0)
-  double d_hat0 = 0.0;                                   // D̂_i(0)
-  double p_hat0 = 0.0;                                   // p̂_i(0)
+  int order = 2;                             // n, 1 … kBacksteppingMaxOrder (must match the regressors)
+  std::vector<double> k = {0.5, 0.5};        // k_1 … k_n, each > 0 (1/s)
+  double b_sign = 1.0;                       // sign(b_i), +1 or −1 (Assumption 3.3)
+  double gamma_theta = 1.0;                  // Γ_i = gamma_theta·I, > 0
+  double gamma_neighbour = 1.0;              // Γ_ij = gamma_neighbour·I, > 0
+  double gamma_psi = 1.0;                    // γ_i > 0
+  double rho = 0.1;                          // ρ_i > 0
+  double zeta = 1.0;                         // ζ_i > 0
+  double eta_initial = 0.2;                  // η_i(0) > 0 (units of α_{i,n}·e_{i,n})
+  double eta_decay_per_s = 0.01;             // λ ≥ 0 in η_i(t) = η_i(0) e^{−λ t}
+  EventTriggerOptions trigger;               // δ_i (= σ_i of (3.38)), μ_i, α of (3.29)
+  bool include_auxiliary_derivative = true;  // add (∂α/∂z_i) ż_i (docs/thesis_notes.md); false = as printed
+  std::vector<double> theta_hat0;            // θ̂_i(0), p_i numbers; empty = zeros
+  double psi_hat0 = 0.0;                     // ψ̂_i(0)
+  double d_hat0 = 0.0;                       // D̂_i(0)
+  double p_hat0 = 0.0;                       // p̂_i(0)
   double z0 = std::numeric_limits<double>::quiet_NaN();  // z_i(0); NaN = y_i(0)
 
   // kInvalidInput with the broken rule in *message (when given).
@@ -136,12 +136,16 @@ class AdaptiveBacksteppingController final : public AgentController {
 
   // Sampled-data state (Step()).
   const Eigen::VectorXd& controller_state() const { return c_; }
-  void set_controller_state(const Eigen::Ref<const Eigen::VectorXd>& c);  // size controller_state_size()
+  // c for the next Step() (size controller_state_size(); another size is
+  // ignored): that step evaluates at c as given, with no Euler move, and the
+  // first Step() after Reset() uses it instead of InitialControllerState().
+  void set_controller_state(const Eigen::Ref<const Eigen::VectorXd>& c);
   const EventTrigger& trigger() const { return trigger_; }
   EventTrigger& trigger() { return trigger_; }
   const AdaptiveBacksteppingEvaluation& last_evaluation() const { return last_; }
   // Forget the sampled-data state: the next Step() starts from
-  // InitialControllerState(state) and fires the first event.
+  // InitialControllerState(state) (or a state set after the reset) and fires
+  // the first event.
   void Reset();
 
  protected:
@@ -169,6 +173,7 @@ class AdaptiveBacksteppingController final : public AgentController {
   Eigen::VectorXd c_dot_;
   Eigen::VectorXd x_last_;  // own state at the last Step() (the message)
   bool started_ = false;
+  bool state_given_ = false;  // set_controller_state() since Reset()
   double t_last_ = 0.0;
   EventTrigger trigger_;
   AdaptiveBacksteppingEvaluation last_;
