@@ -31,6 +31,7 @@ PYBIND11_MODULE(_concord, m) {
   concord::python::BindSdp(m);
   concord::python::BindDesign(m);
   concord::python::BindOnline(m);
+  concord::python::BindAdaptive(m);
   // How an argument reached Eigen: True when it was mapped without a copy (docs/python.md, "Arrays").
   m.def(
       "_matrix_arg_is_mapped", [](py::handle a) { return MatrixArg(a, "a").mapped(); }, py::arg("a"));
