@@ -1,5 +1,7 @@
 #include "concord/problems/interrupt.h"
 
+#include <signal.h>  // sigaction (POSIX)
+
 #include <atomic>
 #include <csignal>
 
@@ -20,5 +22,22 @@ void InstallInterruptHandler() { std::signal(SIGINT, OnInterrupt); }
 bool InterruptRequested() { return requested.load(); }
 void RequestInterrupt() { requested.store(true); }
 void ClearInterrupt() { requested.store(false); }
+
+struct ScopedInterruptHandler::Previous {
+  struct sigaction action {};
+  bool saved = false;
+};
+
+ScopedInterruptHandler::ScopedInterruptHandler() : previous_(std::make_unique<Previous>()) {
+  ClearInterrupt();
+  struct sigaction ours {};
+  ours.sa_handler = OnInterrupt;
+  sigemptyset(&ours.sa_mask);
+  previous_->saved = sigaction(SIGINT, &ours, &previous_->action) == 0;
+}
+
+ScopedInterruptHandler::~ScopedInterruptHandler() {
+  if (previous_->saved) sigaction(SIGINT, &previous_->action, nullptr);
+}
 
 }  // namespace concord::problems

@@ -3,6 +3,7 @@
 import csv
 import os
 import tempfile
+import threading
 
 import numpy as np
 
@@ -60,6 +61,12 @@ def simulate(problem, set=None, gains=None, out=None):
     (``concord.gains.load`` / ``concord.design``); out: a results folder to
     write (CSV, summary.json, figures), or None to write nothing (a temporary
     folder is used and removed). Returns a SimulationResult.
+
+    Ctrl-C (SIGINT, on the main thread) stops the run at its next step, as on
+    the command line: the results folder is written and consistent (its
+    summary's status is ``interrupted``) and KeyboardInterrupt is raised with
+    the partial SimulationResult as its ``result`` attribute. A second Ctrl-C
+    during the same run ends the process at once.
     """
     source, is_path, overrides = problem_source(problem, set)
     if out is not None and not isinstance(out, (str, os.PathLike)):
@@ -75,6 +82,15 @@ def simulate(problem, set=None, gains=None, out=None):
         else:
             raise TypeError(f"gains must be None, a path or typed gains, got {type(gains).__name__}")
         folder = os.fspath(out) if out is not None else os.path.join(tmp, "results")
-        exit_code, summary = _concord._design.simulate(source, is_path, overrides, gains_path, folder)
+        on_main_thread = threading.current_thread() is threading.main_thread()
+        exit_code, summary, interrupted = _concord._design.simulate(source, is_path, overrides, gains_path, folder,
+                                                                    on_main_thread)
         series = _read_series(folder)
-    return SimulationResult(exit_code, summary, series, os.fspath(out) if out is not None else None)
+    result = SimulationResult(exit_code, summary, series, os.fspath(out) if out is not None else None)
+    if interrupted:
+        where = f"; the results so far are in {result.out}" if result.out else ""
+        e = KeyboardInterrupt(f"concord.simulate: interrupted at t = {summary.get('t_reached_s', 0.0):g} s"
+                              f" of {summary.get('horizon_s', 0.0):g} s{where}")
+        e.result = result  # what ran, as a SimulationResult whose status is 'interrupted'
+        raise e
+    return result

@@ -10,11 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "bindings.h"
 #include "concord/design/gains_writer.h"
 #include "concord/gains/gains_file.h"
 #include "concord/io/input_file.h"
+#include "concord/io/output_folder.h"
+#include "concord/problems/interrupt.h"
 #include "concord/problems/problem_loader.h"
 #include "concord/problems/progress_reporter.h"
 #include "concord/problems/scenario_registry.h"
@@ -79,10 +82,6 @@ py::object LoadGains(const std::string& path) {
 }
 
 // A problem from a path or from text (JSON of a dict), with --set overrides.
-problems::Problem LoadProblem(const std::string& source, bool is_path, const std::vector<std::string>& sets) {
-  return is_path ? problems::LoadProblemFile(source, sets) : problems::LoadProblemString(source, sets, "<dict>");
-}
-
 struct DesignOutput {
   int exit_code = 1;
   py::object report, gains;
@@ -131,11 +130,18 @@ DesignOutput Design(const std::string& source, bool is_path, const std::vector<s
   return out;
 }
 
+// catch_interrupt (the caller is on the main thread): SIGINT stops the run
+// at its next step as on the command line; the results folder is then
+// consistent and the third element says so (concord.simulate raises
+// KeyboardInterrupt).
 py::tuple Simulate(const std::string& source, bool is_path, const std::vector<std::string>& sets,
-                   const std::string& gains_path, const std::string& out_dir) {
+                   const std::string& gains_path, const std::string& out_dir, bool catch_interrupt) {
   problems::SimulateOutcome outcome;
+  bool interrupted = false;
   {
     py::gil_scoped_release release;
+    std::optional<problems::ScopedInterruptHandler> on_sigint;
+    if (catch_interrupt) on_sigint.emplace();
     const problems::Problem problem = LoadProblem(source, is_path, sets);
     const problems::Simulator* simulator = problems::FindSimulator(problem.controller_kind);
     if (simulator == nullptr)
@@ -143,10 +149,7 @@ py::tuple Simulate(const std::string& source, bool is_path, const std::vector<st
                                   "' has no simulator (concord simulate refuses it too)");
     if (!gains_path.empty() && !std::ifstream(gains_path))
       throw std::invalid_argument("gains: cannot read the gains file '" + gains_path + "'");
-    std::error_code ec;
-    std::filesystem::create_directories(out_dir, ec);
-    if (ec || !std::filesystem::is_directory(out_dir))
-      throw std::runtime_error("cannot create the results folder '" + out_dir + "'");
+    io::CreateOutputFolder(out_dir, "results folder");
     problems::ProgressReporter progress = problems::ProgressReporter::Automatic(/*json=*/true);
     problems::SimulateRequest request;
     request.problem = &problem;
@@ -156,11 +159,17 @@ py::tuple Simulate(const std::string& source, bool is_path, const std::vector<st
     request.progress = &progress;
     outcome = (*simulator)(request);
     progress.End();
+    interrupted = catch_interrupt && problems::InterruptRequested();
+    if (catch_interrupt) problems::ClearInterrupt();
   }
-  return py::make_tuple(outcome.exit_code, JsonToPython(outcome.summary));
+  return py::make_tuple(outcome.exit_code, JsonToPython(outcome.summary), interrupted);
 }
 
 }  // namespace
+
+problems::Problem LoadProblem(const std::string& source, bool is_path, const std::vector<std::string>& sets) {
+  return is_path ? problems::LoadProblemFile(source, sets) : problems::LoadProblemString(source, sets, "<dict>");
+}
 
 void BindDesign(py::module_& m) {
   py::module_ g = m.def_submodule("gains", "The typed gains of the gains contract (docs/gains_format.md)");
@@ -234,7 +243,7 @@ void BindDesign(py::module_& m) {
       py::arg("source"), py::arg("is_path"), py::arg("sets"), py::arg("expected_kind"), py::arg("gains_path"),
       py::arg("export_sdpa"));
   d.def("simulate", &Simulate, py::arg("source"), py::arg("is_path"), py::arg("sets"), py::arg("gains_path"),
-        py::arg("out_dir"));
+        py::arg("out_dir"), py::arg("catch_interrupt") = false);
 }
 
 }  // namespace concord::python

@@ -4,6 +4,8 @@
 // consistent results folder whose summary says `interrupted` (exit status
 // 1). A second SIGINT ends the process at once (the default action).
 
+#include <memory>
+
 namespace concord::problems {
 
 // Installs the handler (the command line does, once).
@@ -13,5 +15,22 @@ bool InterruptRequested();
 // What the handler does, for callers that stop a run without a signal.
 void RequestInterrupt();
 void ClearInterrupt();
+
+// For a process that embeds the runners (the Python door): while this object
+// lives, SIGINT asks the run to stop as it does on the command line (the flag
+// is cleared first); its destructor puts back the handler that was there
+// before (Python's own), so a second SIGINT ends the process only while a run
+// is going. Create it on the thread that receives SIGINT (the main thread).
+class ScopedInterruptHandler {
+ public:
+  ScopedInterruptHandler();
+  ~ScopedInterruptHandler();
+  ScopedInterruptHandler(const ScopedInterruptHandler&) = delete;
+  ScopedInterruptHandler& operator=(const ScopedInterruptHandler&) = delete;
+
+ private:
+  struct Previous;
+  std::unique_ptr<Previous> previous_;
+};
 
 }  // namespace concord::problems
