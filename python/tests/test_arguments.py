@@ -2,11 +2,14 @@
 otherwise; dtypes that do not convert exactly, wrong shapes, NaN/Inf and broken rules raise
 TypeError/ValueError naming the argument and the rule; 10,000 random bad calls never crash."""
 
+import os
+
 import numpy as np
 import pytest
 
 import concord
 from concord import _concord
+from conftest import SOURCE_DIR
 
 A2 = np.array([[0.0, 1.0], [0.0, 0.0]])
 B2 = np.array([[0.0], [1.0]])
@@ -86,6 +89,10 @@ def test_ten_thousand_random_bad_calls_never_crash():
               [1.0, 2.0], np.float32(2.5), np.zeros((2, 0)), np.zeros((4, 3)), np.zeros((2, 3))]
     f = concord.robotarium.create_single_integrator_barrier_certificate()
     z = concord.online.ZbfQpFilter([1.0, 1.0], [0.5, 0.5])
+    data = os.path.join(SOURCE_DIR, "problems", "data")
+    ch3 = concord.online.AdaptiveBacksteppingNetwork(os.path.join(data, "thesis_ch3.yaml"))
+    ch4 = concord.online.RbfnnFaultTolerantNetwork(os.path.join(data, "thesis_ch4.yaml"))
+    ch5 = concord.online.NussbaumMimoNetwork(os.path.join(data, "thesis_ch5_case2.yaml"))
     calls = [
         lambda a, b, c, d: concord.riccati.care(a, b, c, d),
         lambda a, b, c, d: concord.riccati.dare(a, b, c, d, S=c),
@@ -99,6 +106,16 @@ def test_ten_thousand_random_bad_calls_never_crash():
         lambda a, b, c, d: concord.online.ZbfQpFilter(a, b, safety_distance=c),
         lambda a, b, c, d: concord.gains.load(a),
         lambda a, b, c, d: concord.design.lqr_consensus(a, set=b),
+        lambda a, b, c, d: ch3.evaluate(a, b, c),
+        lambda a, b, c, d: ch3.step(a, b),
+        lambda a, b, c, d: setattr(ch3, "controller_state", a),
+        lambda a, b, c, d: ch4.evaluate(a, b, c, d),
+        lambda a, b, c, d: ch4.step(a, b, c),
+        lambda a, b, c, d: setattr(ch4, "estimates", a),
+        lambda a, b, c, d: ch5.evaluate(a, b, c, d),
+        lambda a, b, c, d: ch5.step(a, b, c),
+        lambda a, b, c, d: ch5.messages(a, b),
+        lambda a, b, c, d: concord.online.NussbaumMimoNetwork(a, set=b),
     ]
     outcomes = {"ok": 0, "TypeError": 0, "ValueError": 0}
     for k in range(10_000):
