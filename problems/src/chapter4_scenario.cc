@@ -42,6 +42,7 @@
 #include "concord/online/rbfnn_fault_tolerant_controller.h"
 #include "concord/problems/input_error.h"
 #include "concord/problems/scenario.h"
+#include "concord/problems/scenario_controllers.h"
 #include "concord/problems/svg_plot.h"
 
 namespace concord::problems {
@@ -50,6 +51,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- setup from the validated problem ---------------------------------------
+
+}  // namespace
 
 online::RbfnnFaultTolerantControllerOptions Ch4ControllerOptions(const Problem& p) {
   const nlohmann::json& c = p.controller;
@@ -82,6 +85,8 @@ online::RbfnnFaultTolerantControllerOptions Ch4ControllerOptions(const Problem& 
   }
   return o;
 }
+
+namespace {
 
 models::NonlinearReactorParameters ReactorParameters(const nlohmann::json& a) {
   models::NonlinearReactorParameters r;
@@ -673,6 +678,14 @@ const bool kRegistered = RegisterScenario([] {
   };
   k.report_metrics = {"status",        "t_reached_s", "min_constraint_margin", "tracking_rms_last_20pct",
                       "max_abs_input", "finite",      "failure.time_s",        "failure.reason"};
+  k.report_key_numbers = {
+      {"how the run ended", "", "simulation.status", true},
+      {"smallest constraint margin", "(4.2)", "simulation.min_constraint_margin", true},
+      {"tracking RMS, last 20 %", "", "simulation.tracking_rms_last_20pct", true},
+      {"largest |u|", "", "simulation.max_abs_input", false},
+      {"largest actuator output", "", "simulation.max_abs_actuator_output", false},
+      {"time reached, s", "", "simulation.t_reached_s", false},
+  };
   k.nominal_name = "with_faults";
   k.nominal_caption = "With the faults of the file";
   k.variants = [](const Problem&) {

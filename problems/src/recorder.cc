@@ -2,16 +2,21 @@
 
 namespace concord::problems {
 
-FolderRecorder::FolderRecorder(const std::filesystem::path& dir, const std::string& title, bool figures)
-    : writer_(dir, title), figures_(figures) {}
+FolderRecorder::FolderRecorder(const std::filesystem::path& dir, const std::string& title, bool figures,
+                               SeriesFormat series_format)
+    : writer_(dir, title, series_format), figures_(figures) {}
 
 void FolderRecorder::Csv(const std::string& name, const TimeSeriesTable& table, int every) {
-  writer_.WriteCsv(name, table, every);
+  writer_.WriteSeries(name, table, every);
 }
 
 void FolderRecorder::Figure(const std::string& name, const std::vector<PlotSeries>& series, const PlotOptions& options,
                             const std::string& caption) {
   if (figures_) writer_.WriteFigure(name, series, options, caption);
+}
+
+void FolderRecorder::Text(const std::string& name, const std::string& text) {
+  if (figures_) writer_.WriteAttachment(name, text);
 }
 
 void FolderRecorder::Finish(nlohmann::json& summary, const std::string& text) {
@@ -29,6 +34,12 @@ void MemoryRecorder::Figure(const std::string& name, const std::vector<PlotSerie
   if (!figures_) return;
   if (!figure_series_.count(name)) order_.push_back(name + ".svg");
   figure_series_[name] = series;
+}
+
+void MemoryRecorder::Text(const std::string& name, const std::string& text) {
+  if (!figures_) return;
+  if (!texts_.count(name)) order_.push_back(name);
+  texts_[name] = text;
 }
 
 void MemoryRecorder::Finish(nlohmann::json& summary, const std::string& text) {

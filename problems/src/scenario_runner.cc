@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "concord/problems/input_error.h"
+#include "concord/problems/interrupt.h"
 #include "concord/problems/progress_reporter.h"
 #include "concord/problems/scenario_gains.h"
 #include "concord/problems/scenario_registry.h"
@@ -133,14 +134,16 @@ ScenarioOutcome RunScenario(const ScenarioKind& kind, const ScenarioRequest& req
     } else {
       const DesignOutcome d = DesignInProcess(p, progress);
       design_report = d.report;
-      if (d.gains.is_null()) {
-        run.failure = models::RunFailure{models::RunStatus::kNoCertifiedDesign, 0.0, -1,
-                                         "the design found no certified gains; nothing simulated"};
+      if (d.gains.is_null() || InterruptRequested()) {
+        run.failure = d.gains.is_null() ? models::RunFailure{models::RunStatus::kNoCertifiedDesign, 0.0, -1,
+                                                             "the design found no certified gains; nothing simulated"}
+                                        : models::RunFailure{models::RunStatus::kInterrupted, 0.0, -1,
+                                                             "interrupted after the design; nothing simulated"};
         run.wall_time_s = Seconds(t0);
         nlohmann::json& s = out.summary;
         PutHeader(s, p, run, false);
         s["design"] = design_report;
-        out.text = p.name + ": no_certified_design — " + run.failure->reason;
+        out.text = p.name + ": " + models::RunStatusWord(run.failure->status) + " — " + run.failure->reason;
         request.recorder->Finish(s, out.text);
         out.exit_code = 1;
         return out;
@@ -162,6 +165,11 @@ ScenarioOutcome RunScenario(const ScenarioKind& kind, const ScenarioRequest& req
     const long steps = sampled->steps();
     const long every = std::max(1L, steps / 100);
     for (long k = 0; k < steps; ++k) {
+      if (InterruptRequested()) {
+        run.failure = models::RunFailure{models::RunStatus::kInterrupted, static_cast<double>(k) * p.time.step_s, -1,
+                                         "interrupted before the horizon"};
+        break;
+      }
       run.failure = sampled->Step(k);
       if (run.failure) break;
       run.steps_done = k + 1;
@@ -174,6 +182,7 @@ ScenarioOutcome RunScenario(const ScenarioKind& kind, const ScenarioRequest& req
   } else if (ContinuousScenario* continuous = scenario->continuous()) {
     models::ClosedLoopIntegrationOptions o = continuous->IntegrationOptions();
     if (progress != nullptr) o.progress = [progress](double f) { progress->Update(f); };
+    o.stop_requested = InterruptRequested;
     run.integration = models::IntegrateClosedLoop(*continuous, continuous->InitialState(), o);
     continuous->AfterIntegration(run.integration);
     run.completed = run.integration.completed;
@@ -200,6 +209,18 @@ ScenarioOutcome RunScenario(const ScenarioKind& kind, const ScenarioRequest& req
   return out;
 }
 
+void CheckScenarioProblem(const Problem& p) {
+  const ScenarioKind* kind = FindScenario(p.controller_kind);
+  if (kind == nullptr) return;
+  if (kind->check) {
+    kind->check(p);
+  } else if (kind->gains == OfflineGains::kNone && kind->make) {
+    ScenarioInputs inputs;
+    inputs.problem = &p;
+    kind->make()->Configure(inputs);
+  }
+}
+
 const ScenarioKind* FindScenario(const std::string& controller_kind) {
   const auto it = Kinds().find(controller_kind);
   return it == Kinds().end() ? nullptr : &it->second;
@@ -210,7 +231,7 @@ bool RegisterScenario(ScenarioKind kind) {
   Kinds()[name] = std::move(kind);
   const ScenarioKind* k = &Kinds()[name];
   RegisterSimulator(name, [k](const SimulateRequest& r) {
-    FolderRecorder recorder(r.out_dir, Title(*r.problem), r.problem->output.at("figures").get<bool>());
+    FolderRecorder recorder(r.out_dir, Title(*r.problem), r.problem->output.at("figures").get<bool>(), r.series_format);
     ScenarioRequest req;
     req.problem = r.problem;
     req.gains_path = r.gains_path;
@@ -256,13 +277,13 @@ bool RegisterScenario(ScenarioKind kind) {
              (f.ends_with(".svg") ? sec.figures : sec.links).push_back(v.name + "/" + f);
          }
          std::ostringstream html;
-         if (k->report_notes) {
-           const nlohmann::json& nominal = runs.front().summary;
-           const nlohmann::json* design = ctx.design_report != nullptr
-                                              ? ctx.design_report
-                                              : (nominal.contains("design") ? &nominal["design"] : nullptr);
-           html << k->report_notes(p, nominal, design);
-         }
+         const nlohmann::json& nominal = runs.front().summary;
+         const nlohmann::json* design = ctx.design_report != nullptr
+                                            ? ctx.design_report
+                                            : (nominal.contains("design") ? &nominal["design"] : nullptr);
+         if (k->report_notes) html << k->report_notes(p, nominal, design);
+         if (k->report_figures)
+           for (const std::string& f : k->report_figures(p, design, ctx.scenario_dir)) sec.figures.push_back(f);
          bool all = true;
          for (const Done& d : runs) {
            const std::string prefix = variants.empty() ? "" : d.name + ".";

@@ -1,4 +1,4 @@
-// concord reproduce [--out DIR] [--problems DIR] [--only NAME]… [--json] [--set …]:
+// concord reproduce [--out DIR] [--problems DIR] [--only NAME[,NAME…]]… [--json] [--set …]:
 // every shipped scenario — load, validate, inspect, then every registered
 // design / simulation / report section — into DIR/index.html and
 // DIR/summary.json (problems/reproduce.h).
@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "command.h"
+#include "concord/problems/interrupt.h"
 #include "concord/problems/progress_reporter.h"
 #include "concord/problems/reproduce.h"
 
@@ -29,8 +30,11 @@ const bool kRegistered = RegisterCommand(
        sub->add_option(
            "--problems", args->problems,
            "scenario folder (default: installed share/concord/problems, else the source tree's problems/data)");
-       sub->add_option("--only", args->only, "run only the scenario with this file stem (repeatable)");
+       sub->add_option(
+           "--only", args->only,
+           "run only these scenarios (file stems; repeatable or comma-separated; an unknown name is bad input)");
        return std::function<int()>([args, &common]() -> int {
+         problems::InstallInterruptHandler();  // SIGINT: the report as far as it got, marked interrupted
          problems::ProgressReporter progress = problems::ProgressReporter::Automatic(common.json);
          problems::ReproduceOptions options;
          options.out_dir = args->out;

@@ -30,6 +30,7 @@
 #include <array>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "concord/models/status.h"
@@ -92,13 +93,18 @@ HysteresisIdentificationResult IdentifyBacklashHysteresis(const Eigen::Ref<const
                                                           const Eigen::Ref<const Eigen::VectorXd>& u,
                                                           const HysteresisIdentificationOptions& options = {});
 
-// A logged record read from CSV: three numeric columns t, ω, u per line; an
-// optional first line of column names; blank lines and lines starting with
-// '#' skipped. Throws std::invalid_argument naming the line on bad content,
-// std::runtime_error when the file cannot be read.
+// A logged record read from CSV: three numeric columns per line, t, ω, u in
+// that order unless an optional first line names them (`t`, `omega`, `u`, in
+// any order: the columns are then mapped by name; another name is refused);
+// blank lines and lines starting with '#' skipped. Subnormal numbers are read
+// as the numbers they are. Throws io::InputError (a std::invalid_argument)
+// naming the file and line: a file that cannot be read, control bytes, a
+// wrong column count, a cell that is not a number, a non-finite number.
 struct HysteresisRecord {
   Eigen::VectorXd t, omega, u;
 };
 HysteresisRecord ReadHysteresisRecordCsv(const std::string& path);
+// The same from the file's text; `source` names it in messages.
+HysteresisRecord ParseHysteresisRecordCsv(std::string_view text, const std::string& source = "<string>");
 
 }  // namespace concord::design

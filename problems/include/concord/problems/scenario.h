@@ -13,6 +13,7 @@
 // simulation's run, so no scenario runs twice.
 
 #include <Eigen/Core>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -25,6 +26,7 @@
 #include "concord/models/run_status.h"
 #include "concord/problems/problem.h"
 #include "concord/problems/recorder.h"
+#include "concord/problems/report_value.h"
 
 namespace concord::problems {
 
@@ -108,6 +110,11 @@ struct ScenarioKind {
   // Whether this problem runs with the offline gains (default: gains ≠ kNone).
   std::function<bool(const Problem&)> uses_gains;
   std::function<std::unique_ptr<Scenario>()> make;
+  // The checks of Configure that need the problem alone (not the gains), run
+  // when a problem is loaded, so that inspect and design refuse what simulate
+  // would (CheckScenarioProblem). Default: Configure itself, for a kind that
+  // uses no offline gains; nothing for one that does.
+  std::function<void(const Problem&)> check;
   // One line from the summary (printed by `concord simulate`, shown in the report).
   std::function<std::string(const nlohmann::json& summary)> text;
   // Exit status 0 of `concord simulate` (default: the horizon was reached
@@ -119,11 +126,19 @@ struct ScenarioKind {
   // caption (used as a prefix when variants run), the variants, and an
   // optional paragraph (HTML) before the runs.
   std::vector<std::string> report_metrics;
+  // The numbers a scenario page shows first, formatted (report_value.h),
+  // with their names and equations; paths into {design, simulation, inspect}.
+  std::vector<KeyNumber> report_key_numbers;
   std::string nominal_name = "nominal";
   std::string nominal_caption = "As given";
   std::function<std::vector<ScenarioVariant>(const Problem&)> variants;
   // (problem, nominal summary, the design report or null)
   std::function<std::string(const Problem&, const nlohmann::json& summary, const nlohmann::json* design)> report_notes;
+  // Figures of the design (e.g. Chapter 2's front), written into `dir`; their
+  // names relative to it.
+  std::function<std::vector<std::string>(const Problem&, const nlohmann::json* design,
+                                         const std::filesystem::path& dir)>
+      report_figures;
 };
 
 // Registers the kind's simulator and report section (scenario_registry.h).
