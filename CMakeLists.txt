@@ -105,7 +105,7 @@ concord_module(design PUBLIC_DEPS concord::models concord::gains concord::io Eig
                PRIVATE_DEPS concord::mat PkgConfig::IPOPT NLopt::nlopt Ceres::ceres)
 target_compile_definitions(concord_design PRIVATE CONCORD_VERSION="${PROJECT_VERSION}")
 concord_module(online PUBLIC_DEPS concord::models concord::gains Eigen3::Eigen
-               PRIVATE_DEPS SuiteSparse::CHOLMOD SuiteSparse::LDL SuiteSparse::AMD)
+               PRIVATE_DEPS SuiteSparse::CHOLMOD SuiteSparse::LDL SuiteSparse::AMD Threads::Threads)
 # Calls between the online library's own functions (the per-step hot path)
 # need not go through the PLT: nothing interposes them.
 target_compile_options(concord_online PRIVATE -fno-semantic-interposition)

@@ -5,6 +5,7 @@
 
 #include "concord/models/options_check.h"
 #include "concord/online/zbf.h"
+#include "internal/worker_pool.h"
 
 namespace concord::online {
 
@@ -19,7 +20,9 @@ Status ZbfQpOptions::Validate(std::string* why) const {
                "size " + std::to_string(beta.size()));
   check.PositiveEach("alpha", alpha);
   if (!single) check.PositiveEach("beta", beta);
-  check.NonNegative("sensing_radius_m", sensing_radius_m).Positive("min_gap_m", min_gap_m);
+  check.NonNegative("sensing_radius_m", sensing_radius_m)
+      .Positive("min_gap_m", min_gap_m)
+      .Rule(threads >= 1 && threads <= 256, "threads", "be in [1, 256]", std::to_string(threads));
   if (single) {
     check.Positive("sensing_radius_m", sensing_radius_m)
         .Rule(obstacles.empty(), "obstacles", "be empty with model kSingleIntegrator (walls are its static rows)",
@@ -75,6 +78,11 @@ Status ZbfQpOptions::Validate(std::string* why) const {
   return check.status();
 }
 
+ZbfQpController::ZbfQpController() : pool_(std::make_unique<internal::WorkerPool>()) {}
+ZbfQpController::~ZbfQpController() = default;
+ZbfQpController::ZbfQpController(ZbfQpController&&) noexcept = default;
+ZbfQpController& ZbfQpController::operator=(ZbfQpController&&) noexcept = default;
+
 Status ZbfQpController::Setup(int num_agents, const ZbfQpOptions& o) {
   set_up_ = false;
   message_.clear();
@@ -91,6 +99,17 @@ Status ZbfQpController::Setup(int num_agents, const ZbfQpOptions& o) {
   }
   if (rows_.Setup(num_agents, o, &message_) != Status::kSolved) return Status::kInvalidInput;
   const std::size_t capacity = static_cast<std::size_t>(rows_.max_agent_rows());
+  if (!pool_) pool_ = std::make_unique<internal::WorkerPool>();  // moved from
+  if (!pool_->Start(o.threads)) {
+    message_ = "ZbfQpController::Setup could not start " + std::to_string(o.threads) + " threads";
+    return Status::kInvalidInput;
+  }
+  parts_.assign(static_cast<std::size_t>(o.threads), Part{});
+  for (Part& part : parts_) {
+    part.ax.assign(capacity, 0.0);
+    part.ay.assign(capacity, 0.0);
+    part.b.assign(capacity, 0.0);
+  }
   rows_a_.assign(capacity, Eigen::Vector2d::Zero());
   rows_b_.assign(capacity, 0.0);
   fell_back_.assign(n, 0);
@@ -116,7 +135,7 @@ Status ZbfQpController::Setup(int num_agents, const ZbfQpOptions& o) {
 bool ZbfQpController::Check(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
                             std::span<const Eigen::Vector2d> u_nominal, std::size_t nu) const noexcept {
   const std::size_t n = static_cast<std::size_t>(n_);
-  if (!set_up_ || p.size() != n || v.size() != n || u_nominal.size() != n || nu != n) return false;
+  if (!set_up_ || !pool_ || p.size() != n || v.size() != n || u_nominal.size() != n || nu != n) return false;
   for (std::size_t i = 0; i < n; ++i) {
     if (!p[i].allFinite() || !v[i].allFinite() || !u_nominal[i].allFinite()) return false;
   }
@@ -145,26 +164,44 @@ Status ZbfQpController::Step(std::span<const Eigen::Vector2d> p, std::span<const
     }
     return Status::kInvalidInput;
   }
+  // Each agent's rows and QP (6.24), part by part (one part per thread).
+  auto agents = [&](int begin, int end, int which) {
+    Part& part = parts_[which];
+    part.rows = ZbfRowStats{};
+    part.max_kkt = 0.0;
+    part.infeasible = 0;
+    for (int i = begin; i < end; ++i) {
+      const int rows = rows_.AgentRows(i, p, v, part.ax, part.ay, part.b, part.rows);
+      const std::size_t m = static_cast<std::size_t>(rows);
+      const HalfPlanes half_planes({part.ax.data(), m}, {part.ay.data(), m}, {part.b.data(), m});
+      DenseQp2dResult r;
+      if (rows_.box_only(i)) {  // the bounds are the box: its symmetric form (same bits, a little cheaper)
+        r = SolveDenseQp2d(u_nominal[i], half_planes, Eigen::Vector2d::Constant(options_.alpha[i]), options_.qp);
+      } else {
+        Eigen::Vector2d lo, hi;
+        rows_.InputBounds(i, v, lo, hi);
+        r = SolveDenseQp2d(u_nominal[i], half_planes, lo, hi, options_.qp);
+      }
+      u[i] = r.u;
+      fell_back_[i] = r.status == Status::kSolved ? 0 : 1;
+      if (r.status == Status::kSolved) {
+        part.max_kkt = std::max(part.max_kkt, r.kkt_residual);
+      } else {
+        ++part.infeasible;
+      }
+    }
+  };
+  pool_->Run(n_, agents);
   ZbfRowStats row_stats;
-  for (int i = 0; i < n_; ++i) {
-    const int rows = rows_.AgentRows(i, p, v, rows_a_, rows_b_, row_stats);
-    const std::span<const Eigen::Vector2d> a(rows_a_.data(), rows);
-    const std::span<const double> b(rows_b_.data(), rows);
-    DenseQp2dResult r;
-    if (rows_.box_only(i)) {  // the bounds are the box: its symmetric form (same bits, a little cheaper)
-      r = SolveDenseQp2d(u_nominal[i], a, b, Eigen::Vector2d::Constant(options_.alpha[i]), options_.qp);
-    } else {
-      Eigen::Vector2d lo, hi;
-      rows_.InputBounds(i, v, lo, hi);
-      r = SolveDenseQp2d(u_nominal[i], a, b, lo, hi, options_.qp);
-    }
-    u[i] = r.u;
-    fell_back_[i] = r.status == Status::kSolved ? 0 : 1;
-    if (r.status == Status::kSolved) {
-      stats_.max_kkt_residual = std::max(stats_.max_kkt_residual, r.kkt_residual);
-    } else {
-      ++stats_.infeasible;
-    }
+  for (const Part& part : parts_) {  // in part order; sums, minima and maxima: the same for any count
+    stats_.infeasible += part.infeasible;
+    stats_.max_kkt_residual = std::max(stats_.max_kkt_residual, part.max_kkt);
+    row_stats.pair_constraints += part.rows.pair_constraints;
+    row_stats.obstacle_constraints += part.rows.obstacle_constraints;
+    row_stats.max_neighbours = std::max(row_stats.max_neighbours, part.rows.max_neighbours);
+    row_stats.inside_margin += part.rows.inside_margin;
+    row_stats.min_barrier = std::min(row_stats.min_barrier, part.rows.min_barrier);
+    row_stats.min_clearance_m = std::min(row_stats.min_clearance_m, part.rows.min_clearance_m);
   }
   stats_.pair_constraints = row_stats.pair_constraints;
   stats_.obstacle_constraints = row_stats.obstacle_constraints;
@@ -256,11 +293,13 @@ int ZbfQpController::AgentConstraints(int i, std::span<const Eigen::Vector2d> p,
   b = {};
   lo.setZero();
   hi.setZero();
-  if (!set_up_ || i < 0 || i >= n_ || p.size() != static_cast<std::size_t>(n_) ||
+  if (!set_up_ || !pool_ || i < 0 || i >= n_ || p.size() != static_cast<std::size_t>(n_) ||
       v.size() != static_cast<std::size_t>(n_))
     return 0;
   ZbfRowStats ignored;
-  const int rows = rows_.AgentRows(i, p, v, rows_a_, rows_b_, ignored);
+  Part& part = parts_[0];
+  const int rows = rows_.AgentRows(i, p, v, part.ax, part.ay, part.b, ignored);
+  for (int k = 0; k < rows; ++k) rows_a_[k] = {part.ax[k], part.ay[k]}, rows_b_[k] = part.b[k];
   rows_.InputBounds(i, v, lo, hi);
   a = std::span<const Eigen::Vector2d>(rows_a_.data(), rows);
   b = std::span<const double>(rows_b_.data(), rows);

@@ -54,6 +54,11 @@ Status ZbfRows::Setup(int num_agents, const ZbfQpOptions& o, std::string* why) {
     if (why != nullptr) *why = "ZbfRows: neighbour grid setup failed (radius " + std::to_string(max_radius_) + " m)";
     return Status::kInvalidInput;
   }
+  // α/(α + α) is 0.5 exactly while α + α is finite (an α of +∞, the single
+  // integrators' "no box", keeps the division and its NaN as before).
+  same_alpha_ = std::isfinite(alpha_[0] + alpha_[0]) &&
+                std::all_of(alpha_.begin(), alpha_.end(), [&](double a) { return a == alpha_[0]; });
+  same_radius_ = std::all_of(radius_.begin(), radius_.end(), [&](double r) { return r == max_radius_; });
   box_only_.assign(n, 0);
   max_agent_rows_ = static_cast<int>(n - 1 + obstacles_.size() + walls_.size());
   n_ = num_agents;
@@ -95,9 +100,10 @@ double ZbfRows::CapacityShare(int i, int j, const ZbfPair& z, std::span<const Ei
 }
 
 int ZbfRows::AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
-                       std::span<Eigen::Vector2d> a, std::span<double> b, ZbfRowStats& stats) const noexcept {
-  // The extremes are kept in locals (not in `stats`, which the row stores to
-  // b could alias) and written once at the end: this is the hot loop of Step().
+                       std::span<double> ax, std::span<double> ay, std::span<double> b,
+                       ZbfRowStats& stats) const noexcept {
+  // The extremes are kept in locals (not in `stats`, which the row stores
+  // could alias) and written once at the end: this is the hot loop of Step().
   int rows = 0, inside = 0;
   double min_h = stats.min_barrier, min_clearance = stats.min_clearance_m;
   auto note = [&](const ZbfPair& z, double offset) {
@@ -105,16 +111,18 @@ int ZbfRows::AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<cons
     min_clearance = std::min(min_clearance, z.distance - offset);
     inside += z.inside_margin;
   };
-  ForEachNeighbour(i, [&](int j, double) {
-    const ZbfPair z = Pair(i, j, p, v);
-    a[rows] = -z.dp;                    // Ā_ij = −Δp_ijᵀ (6.24)
+  ForEachNeighbour(i, [&](int j, double d) {
+    const ZbfPair z = Pair(i, j, d, p, v);
+    ax[rows] = -z.dp.x();  // Ā_ij = −Δp_ijᵀ (6.24)
+    ay[rows] = -z.dp.y();
     b[rows] = Share(i, j, z, v) * z.b;  // b̄_ij (6.22), split by the share rule
     ++rows;
     note(z, safety_distance_m_);
   });
   const int pairs = rows;
   ForEachObstacle(i, p, v, [&](const ZbfPair& z, double offset) {
-    a[rows] = -z.dp;
+    ax[rows] = -z.dp.x();
+    ay[rows] = -z.dp.y();
     b[rows] = z.b;  // α_o = 0: the robot takes the whole b_io
     ++rows;
     note(z, offset);
@@ -143,10 +151,10 @@ int ZbfRows::GroupRows(std::span<const int> group, std::span<const int> local, s
   const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
   for (std::size_t k = 0; k < group.size() && !overflow; ++k) {
     const int i = group[k], li = static_cast<int>(k);
-    ForEachNeighbour(i, [&](int j, double) {
+    ForEachNeighbour(i, [&](int j, double d) {
       const int lj = local[j];
       if (lj >= 0 && j < i) return;  // the pair row was added from j's side
-      const ZbfPair z = Pair(i, j, p, v);
+      const ZbfPair z = Pair(i, j, d, p, v);
       if (lj >= 0) {
         add(li, lj, -z.dp, z.dp, z.b, true);  // (6.19)–(6.21), the whole b_ij
       } else {
@@ -180,9 +188,9 @@ int ZbfRows::CentralizedRows(std::span<const Eigen::Vector2d> p, std::span<const
     ++row;
   };
   for (int i = 0; i < n_; ++i) {
-    ForEachNeighbour(i, [&](int j, double) {
+    ForEachNeighbour(i, [&](int j, double d) {
       if (j < i) return;
-      const ZbfPair z = Pair(i, j, p, v);
+      const ZbfPair z = Pair(i, j, d, p, v);
       half_plane(i, j, -z.dp, z.b);  // (6.20): A_ij = [… −Δp_ijᵀ (agent i) … Δp_ijᵀ (agent j) …]
     });
   }

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
 #include <set>
 #include <vector>
@@ -113,6 +114,44 @@ TEST(NeighbourGrid, MatchesAllPairs) {
   }
   EXPECT_EQ(found, expected);
   EXPECT_GT(expected, 10000);  // the scene is dense enough to matter
+}
+
+// The grid's two tables (the dense rectangle of cells and the hashed one, here
+// forced by one far point) visit the same neighbours in the same order with
+// the same distances, to the bit: cell by cell over the 3×3 block (x outer),
+// by index within a cell, d = √‖p_j − p_i‖².
+TEST(NeighbourGrid, DenseAndHashedTablesVisitTheSameWay) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-20.0, 20.0);
+  const int n = 3000;
+  const double cell = 1.3;
+  std::vector<Eigen::Vector2d> dense_pts(n);
+  for (auto& p : dense_pts) p = {u(rng), u(rng)};
+  std::vector<Eigen::Vector2d> hashed_pts = dense_pts;
+  hashed_pts.emplace_back(1e6, -1e6);  // the rectangle of cells is now far too large for the dense table
+  NeighbourGrid dense, hashed;
+  ASSERT_TRUE(dense.Setup(n, cell));
+  ASSERT_TRUE(hashed.Setup(n + 1, cell));
+  ASSERT_TRUE(dense.Build(dense_pts));
+  ASSERT_TRUE(hashed.Build(hashed_pts));
+  using Visits = std::vector<std::pair<int, double>>;
+  for (int i = 0; i < n; ++i) {
+    Visits a, b, ref;
+    dense.ForEachNeighbour(i, cell, [&](int j, double d) { a.emplace_back(j, d); });
+    hashed.ForEachNeighbour(i, cell, [&](int j, double d) { b.emplace_back(j, d); });
+    const auto coord = [&](double x) { return static_cast<long long>(std::floor(x / cell)); };
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int j = 0; j < n; ++j) {
+          if (j == i || coord(dense_pts[j].x()) != coord(dense_pts[i].x()) + dx ||
+              coord(dense_pts[j].y()) != coord(dense_pts[i].y()) + dy)
+            continue;
+          const double d2 = (dense_pts[j] - dense_pts[i]).squaredNorm();
+          if (d2 <= cell * cell) ref.emplace_back(j, std::sqrt(d2));
+        }
+    ASSERT_EQ(a, ref) << i;
+    ASSERT_EQ(b, ref) << i;
+  }
 }
 
 ZbfQpOptions BenchOptions(int n) {
@@ -227,23 +266,85 @@ TEST(ZbfQpController, NeighbourhoodRepairResolvesASqueeze) {
 // Step() allocates nothing, on a dense random scene (many constraints, some
 // per-agent QPs infeasible, so the repair and the fallback run too).
 TEST(ZbfQpController, StepDoesNotAllocate) {
-  Scene s = GridScene(12, 0.3, 0.03, 3, 0.75);
-  const int n = static_cast<int>(s.p.size());
-  std::mt19937_64 rng(1003);
-  std::uniform_real_distribution<double> un(-1.0, 1.0);
-  for (int i = 0; i < n; ++i) s.u_nom[i] = {un(rng), un(rng)};
-  ZbfQpController ctrl;
-  ASSERT_EQ(ctrl.Setup(n, BenchOptions(n)), Status::kSolved) << ctrl.message();
-  std::vector<Eigen::Vector2d> u(n);
-  const long before = concord::testing::AllocationCount();
-  int infeasible = 0;
-  for (int k = 0; k < 5; ++k) {
-    (void)ctrl.Step(s.p, s.v, s.u_nom, u);
-    infeasible += ctrl.stats().infeasible;
+  for (const int threads : {1, 2}) {
+    SCOPED_TRACE(threads);
+    Scene s = GridScene(12, 0.3, 0.03, 3, 0.75);
+    const int n = static_cast<int>(s.p.size());
+    std::mt19937_64 rng(1003);
+    std::uniform_real_distribution<double> un(-1.0, 1.0);
+    for (int i = 0; i < n; ++i) s.u_nom[i] = {un(rng), un(rng)};
+    ZbfQpController ctrl;
+    ZbfQpOptions options = BenchOptions(n);
+    options.threads = threads;
+    ASSERT_EQ(ctrl.Setup(n, options), Status::kSolved) << ctrl.message();
+    std::vector<Eigen::Vector2d> u(n);
+    const long before = concord::testing::AllocationCount();
+    int infeasible = 0;
+    for (int k = 0; k < 5; ++k) {
+      (void)ctrl.Step(s.p, s.v, s.u_nom, u);
+      infeasible += ctrl.stats().infeasible;
+    }
+    EXPECT_EQ(concord::testing::AllocationCount() - before, 0);
+    EXPECT_GT(ctrl.stats().pair_constraints, 1000);
+    std::printf("infeasible per-agent QPs over 5 steps: %d\n", infeasible);
   }
-  EXPECT_EQ(concord::testing::AllocationCount() - before, 0);
-  EXPECT_GT(ctrl.stats().pair_constraints, 1000);
-  std::printf("infeasible per-agent QPs over 5 steps: %d\n", infeasible);
+}
+
+// ZbfQpOptions::threads: the inputs, the fallback flags and the statistics are
+// the same bits for any team size (on a dense scene where some per-agent QPs
+// are infeasible, so the repair and the fallback run too, over steps that
+// move the scene), and the count is checked.
+TEST(ZbfQpController, ThreadsGiveTheSameBits) {
+  const Scene start = GridScene(12, 0.3, 0.03, 3, 0.75);
+  const int n = static_cast<int>(start.p.size());
+  std::mt19937_64 rng(1004);
+  std::uniform_real_distribution<double> un(-1.0, 1.0);
+  std::vector<std::vector<Eigen::Vector2d>> nominal(6, std::vector<Eigen::Vector2d>(n));
+  for (auto& step : nominal)
+    for (auto& x : step) x = {un(rng), un(rng)};
+  struct Trace {
+    std::vector<Eigen::Vector2d> u;
+    std::vector<unsigned char> fell_back;
+    std::vector<double> stats;
+  };
+  auto run = [&](int threads) {
+    Trace t;
+    Scene s = start;
+    ZbfQpController ctrl;
+    ZbfQpOptions options = BenchOptions(n);
+    options.threads = threads;
+    EXPECT_EQ(ctrl.Setup(n, options), Status::kSolved) << ctrl.message();
+    std::vector<Eigen::Vector2d> u(n);
+    for (const auto& u_nom : nominal) {
+      (void)ctrl.Step(s.p, s.v, u_nom, u);
+      t.u.insert(t.u.end(), u.begin(), u.end());
+      for (int i = 0; i < n; ++i) t.fell_back.push_back(ctrl.fell_back()[i] ? 1 : 0);
+      const ZbfStepStats& st = ctrl.stats();
+      t.stats.insert(t.stats.end(),
+                     {double(st.pair_constraints), double(st.obstacle_constraints), double(st.max_neighbours),
+                      double(st.inside_margin), st.min_barrier, st.min_clearance_m, st.max_kkt_residual,
+                      double(st.infeasible), double(st.repaired), double(st.fallbacks)});
+      for (int i = 0; i < n; ++i) s.p[i] += 0.05 * s.v[i], s.v[i] += 0.05 * u[i];
+    }
+    return t;
+  };
+  const Trace one = run(1);
+  EXPECT_GT(std::count(one.fell_back.begin(), one.fell_back.end(), 0), 0);
+  EXPECT_GT(one.stats[7], 0.0);  // some per-agent QPs were infeasible in the first step
+  for (const int threads : {2, 3, 7, 200}) {
+    const Trace t = run(threads);
+    ASSERT_EQ(t.u.size(), one.u.size());
+    EXPECT_EQ(std::memcmp(t.u.data(), one.u.data(), one.u.size() * sizeof(Eigen::Vector2d)), 0) << threads;
+    EXPECT_EQ(t.fell_back, one.fell_back) << threads;
+    EXPECT_EQ(std::memcmp(t.stats.data(), one.stats.data(), one.stats.size() * sizeof(double)), 0) << threads;
+  }
+  for (const int bad : {0, -1, 257}) {
+    ZbfQpOptions options = BenchOptions(n);
+    options.threads = bad;
+    ZbfQpController ctrl;
+    EXPECT_EQ(ctrl.Setup(n, options), Status::kInvalidInput);
+    EXPECT_NE(ctrl.message().find("ZbfQpOptions.threads"), std::string::npos) << ctrl.message();
+  }
 }
 
 TEST(ZbfQpController, RejectsShortRadiusUnlessAllowed) {

@@ -86,13 +86,19 @@ TEST(ZbfRows, TheThreeQpsGetTheSameRows) {
   A.setFromTriplets(t.begin(), t.end());
   const Eigen::SparseMatrix<double, Eigen::RowMajor> Ar = A;
   std::vector<Eigen::Vector2d> a(rows.max_agent_rows());
-  std::vector<double> b(rows.max_agent_rows());
+  std::vector<double> ax(rows.max_agent_rows()), ay(rows.max_agent_rows()), b(rows.max_agent_rows());
+  // Agent i's rows, with the normals gathered into `a`.
+  auto agent_rows = [&](int i, ZbfRowStats& stats) {
+    const int k = rows.AgentRows(i, p, v, ax, ay, b, stats);
+    for (int r = 0; r < k; ++r) a[r] = {ax[r], ay[r]};
+    return k;
+  };
   std::vector<int> local(n, -1);
   std::vector<PairwiseRow> group(4 * n + 64);
   int pairs = 0, bounded = 0;
   for (int i = 0; i < n; ++i) {
     ZbfRowStats stats;
-    const int k = rows.AgentRows(i, p, v, a, b, stats);
+    const int k = agent_rows(i, stats);
     Eigen::Vector2d lo, hi;
     rows.InputBounds(i, v, lo, hi);
     bounded += (lo.array() > -1.0).any() || (hi.array() < 1.0).any();
@@ -127,7 +133,7 @@ TEST(ZbfRows, TheThreeQpsGetTheSameRows) {
     double share_sum = 0.0;
     for (const auto& [agent, other] : {std::pair{i, j}, std::pair{j, i}}) {
       ZbfRowStats stats;
-      const int k = rows.AgentRows(agent, p, v, a, b, stats);
+      const int k = agent_rows(agent, stats);
       const Eigen::Vector2d dp = p[agent] - p[other];
       for (int q = 0; q < k; ++q)
         if ((a[q] + dp).norm() == 0.0) share_sum += b[q];

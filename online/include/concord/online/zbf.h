@@ -30,17 +30,13 @@ struct ZbfPair {
   bool inside_margin = false;
 };
 
-// h_ij and b_ij for agents (or agent and obstacle) i, j. `alpha_sum` is
-// α_i + α_j > 0 (m/s²), `distance_offset` is D (m), `gamma` the ZBF gain of
-// κ(h) = γh³ (6.18), `min_gap` (m, > 0) guards the square root. No throw.
-// Inline: it is the inner loop of every control step.
-inline ZbfPair ComputeZbfPair(const Eigen::Vector2d& p_i, const Eigen::Vector2d& v_i, const Eigen::Vector2d& p_j,
-                              const Eigen::Vector2d& v_j, double alpha_sum, double distance_offset, double gamma,
-                              double min_gap = 1e-9) noexcept {
+// h_ij and b_ij from Δp_ij, Δv_ij and ‖Δp_ij‖ (the caller's, e.g. the
+// neighbour search's: it must be dp.norm()). The other arguments as below.
+inline ZbfPair ComputeZbfPair(const Eigen::Vector2d& dp, const Eigen::Vector2d& dv, double distance, double alpha_sum,
+                              double distance_offset, double gamma, double min_gap) noexcept {
   ZbfPair r;
-  r.dp = p_i - p_j;
-  const Eigen::Vector2d dv = v_i - v_j;
-  r.distance = r.dp.norm();
+  r.dp = dp;
+  r.distance = distance;
   double gap = r.distance - distance_offset;
   if (!(gap > min_gap)) {
     r.inside_margin = true;
@@ -53,6 +49,17 @@ inline ZbfPair ComputeZbfPair(const Eigen::Vector2d& p_i, const Eigen::Vector2d&
   r.b = gamma * r.h * r.h * r.h * d - (dvdp * dvdp) / (d * d) + dv.squaredNorm()  // (6.21)
         + alpha_sum * dvdp / root;
   return r;
+}
+
+// h_ij and b_ij for agents (or agent and obstacle) i, j. `alpha_sum` is
+// α_i + α_j > 0 (m/s²), `distance_offset` is D (m), `gamma` the ZBF gain of
+// κ(h) = γh³ (6.18), `min_gap` (m, > 0) guards the square root. No throw.
+// Inline: it is the inner loop of every control step.
+inline ZbfPair ComputeZbfPair(const Eigen::Vector2d& p_i, const Eigen::Vector2d& v_i, const Eigen::Vector2d& p_j,
+                              const Eigen::Vector2d& v_j, double alpha_sum, double distance_offset, double gamma,
+                              double min_gap = 1e-9) noexcept {
+  const Eigen::Vector2d dp = p_i - p_j;
+  return ComputeZbfPair(dp, v_i - v_j, dp.norm(), alpha_sum, distance_offset, gamma, min_gap);
 }
 
 // The same terms for single integrators ṗ = u (the Robotarium's barrier

@@ -66,6 +66,7 @@
 
 #include <Eigen/Core>
 #include <limits>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -79,6 +80,10 @@
 #include "concord/online/zbf_rows.h"
 
 namespace concord::online {
+
+namespace internal {
+class WorkerPool;
+}
 
 enum class ZbfRepair {
   kNone,           // infeasible per-agent QPs go straight to the minimal-slack fallback
@@ -125,14 +130,20 @@ struct ZbfQpOptions {
   std::vector<ZbfWall> walls;
   double wall_gain = 0.0;      // k_w > 0 when walls are given
   double wall_margin_m = 0.0;  // ≥ 0
+  // Threads for Step()'s loop over the agents (rows and per-agent QP of each
+  // agent), ≥ 1; the team is made in Setup(), the calling thread is one of
+  // them. The agents are cut into `threads` contiguous parts; each agent's
+  // input is computed from the same data whichever thread runs it, so Step()
+  // gives the same bits for any count. (The repair runs on the calling thread.)
+  int threads = 1;
 
   // kSolved, or kInvalidInput with *why naming the field, its value and the
   // rule (e.g. "ZbfQpOptions.gamma must be finite and > 0, got -1"): the
   // scalars above, alpha and beta of one size ≥ 1 with finite entries > 0,
   // the obstacles, qp, and (with repair = kNeighbourhood) the repair fields and
-  // repair_solver; a sensing radius below some agent's corrected (6.23)
-  // radius unless allow_short_radius; with kSingleIntegrator the rules of
-  // `model` above (and no (6.23) radius).
+  // repair_solver; threads in [1, 256]; a sensing radius below some agent's
+  // corrected (6.23) radius unless allow_short_radius; with kSingleIntegrator
+  // the rules of `model` above (and no (6.23) radius).
   [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
@@ -154,6 +165,13 @@ struct ZbfStepStats {
 
 class ZbfQpController {
  public:
+  ZbfQpController();
+  ~ZbfQpController();
+  ZbfQpController(const ZbfQpController&) = delete;
+  ZbfQpController& operator=(const ZbfQpController&) = delete;
+  ZbfQpController(ZbfQpController&&) noexcept;  // the team moves with it (a moved-from controller needs Setup())
+  ZbfQpController& operator=(ZbfQpController&&) noexcept;
+
   // Checks the options for N agents and allocates. Returns kInvalidInput with
   // message() naming the field on a bad value.
   [[nodiscard]] Status Setup(int num_agents, const ZbfQpOptions& options);
@@ -218,7 +236,17 @@ class ZbfQpController {
   int n_ = 0;
   bool set_up_ = false;
   ZbfRows rows_;  // every row of the three QPs (zbf_rows.h)
-  std::vector<Eigen::Vector2d> rows_a_;
+  // Per part of Step()'s agent loop (options.threads of them): the agent's
+  // rows as arrays and the part's counters, merged in part order.
+  struct alignas(64) Part {  // one cache line apart: the parts' counters are written by different threads
+    std::vector<double> ax, ay, b;
+    ZbfRowStats rows;
+    double max_kkt = 0.0;
+    int infeasible = 0;
+  };
+  std::vector<Part> parts_;
+  std::unique_ptr<internal::WorkerPool> pool_;
+  std::vector<Eigen::Vector2d> rows_a_;  // AgentConstraints()' rows as Vector2d
   std::vector<double> rows_b_;
   std::vector<unsigned char> fell_back_;
   // Repair storage (allocated in Setup()): hop distance and group label per

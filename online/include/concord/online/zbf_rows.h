@@ -138,10 +138,13 @@ class ZbfRows {
   bool Prepare(std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) noexcept;
 
   // Agent i's half-planes of (6.24): its share of every pair row, then its
-  // obstacle rows, as a[k]ᵀu_i ≤ b[k]; a and b hold at least
-  // max_agent_rows() entries. Adds to `stats`. Returns the number of rows.
-  int AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
-                std::span<Eigen::Vector2d> a, std::span<double> b, ZbfRowStats& stats) const noexcept;
+  // obstacle rows, as (ax[k], ay[k])ᵀu_i ≤ b[k] (three arrays: the layout of
+  // dense_qp2d.h's HalfPlanes); each holds at least max_agent_rows()
+  // entries. Adds to `stats`. Returns the number of rows. Safe to call for
+  // different agents from several threads at once (it reads the grid and
+  // writes only its arguments).
+  int AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v, std::span<double> ax,
+                std::span<double> ay, std::span<double> b, ZbfRowStats& stats) const noexcept;
 
   // Agent i's bounds lo ≤ u_i ≤ hi (componentwise; the velocity-row rule
   // above). Inline: it runs once per agent and step.
@@ -179,7 +182,8 @@ class ZbfRows {
   // z of (i, j). Inline: it runs once per row; the capacities are computed
   // only when a velocity barrier can bind one of the two agents.
   double Share(int i, int j, const ZbfPair& z, std::span<const Eigen::Vector2d> v) const noexcept {
-    const double ratio = alpha_[i] / (alpha_[i] + alpha_[j]);  // (6.22)
+    // (6.22); with one α for all agents it is α/(α + α) = 0.5 exactly, without the division.
+    const double ratio = same_alpha_ ? 0.5 : alpha_[i] / (alpha_[i] + alpha_[j]);
     if (share_rule_ != ZbfShareRule::kCapacity || !(z.distance > 0.0) || (box_only_[i] && box_only_[j])) return ratio;
     return CapacityShare(i, j, z, v, ratio);
   }
@@ -188,6 +192,10 @@ class ZbfRows {
   // Uses the grid of the last Prepare().
   template <class F>
   void ForEachNeighbour(int i, F&& f) const noexcept {
+    if (same_radius_) {  // the grid's radius is every R_i (and √(fl(R²)) = R: the same pairs)
+      grid_.ForEachNeighbour(i, max_radius_, f);
+      return;
+    }
     grid_.ForEachNeighbour(i, max_radius_, [&](int j, double d) {
       if (d <= std::max(radius_[i], radius_[j])) f(j, d);
     });
@@ -204,9 +212,12 @@ class ZbfRows {
   int max_agent_rows() const { return max_agent_rows_; }
 
  private:
-  ZbfPair Pair(int i, int j, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v) const noexcept {
+  // The pair terms of (i, j) at distance d = ‖p_i − p_j‖ (the neighbour search's;
+  // the single-integrator terms are computed from p alone, as before).
+  ZbfPair Pair(int i, int j, double d, std::span<const Eigen::Vector2d> p,
+               std::span<const Eigen::Vector2d> v) const noexcept {
     if (single_integrator_) return ComputeSingleIntegratorZbfPair(p[i], p[j], safety_distance_m_, gamma_);
-    return ComputeZbfPair(p[i], v[i], p[j], v[j], alpha_[i] + alpha_[j], safety_distance_m_, gamma_, min_gap_m_);
+    return ComputeZbfPair(p[i] - p[j], v[i] - v[j], d, alpha_[i] + alpha_[j], safety_distance_m_, gamma_, min_gap_m_);
   }
   // The row of wall w for an agent at p (kSingleIntegrator): −dpᵀu ≤ b is
   // n_wᵀu ≤ k_w h_w³; `distance` is h_w, the clearance the statistics report.
@@ -247,6 +258,7 @@ class ZbfRows {
   bool single_integrator_ = false;  // ZbfAgentModel::kSingleIntegrator
   double wall_gain_ = 0.0, wall_margin_m_ = 0.0;
   std::vector<ZbfWall> walls_;
+  bool same_alpha_ = false, same_radius_ = false;  // one α_i (one R_i) for every agent
   ZbfShareRule share_rule_ = ZbfShareRule::kCapacity;
   std::vector<double> alpha_, beta_;
   std::vector<double> radius_, corrected_radius_, obstacle_radius_;
