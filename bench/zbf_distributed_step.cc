@@ -12,10 +12,78 @@
 // median is the steadier figure.
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
+#include "concord/online/dense_qp2d.h"
+#include "concord/online/zbf_rows.h"
 #include "zbf_bench_scene.h"
 
 using namespace concord;
+
+// Where the one-thread step's time goes (capacity rule): the same work as
+// Step() in three timed phases over the same steps, with ZbfRows (zbf_rows.h)
+// directly: Prepare() (the neighbour grid and the per-agent bound test), every
+// agent's rows into one pool (neighbour search + pair terms + share), then
+// every per-agent QP from the pool. (Step() interleaves rows and QP per agent,
+// so the phases' sum is close to, not equal to, its time.)
+void Breakdown(int n, int steps) {
+  bench::Scene s = bench::MakeScene(n, 7);
+  const online::ZbfQpOptions options = bench::SceneOptions(n);
+  online::ZbfRows rows;
+  std::string why;
+  if (rows.Setup(n, options, &why) != Status::kSolved) {
+    std::fprintf(stderr, "%s\n", why.c_str());
+    return;
+  }
+  // The rows of all agents in one compact pool (each agent's written to a
+  // scratch of max_agent_rows() entries, then appended: a copy of ~20 rows).
+  const std::size_t cap = static_cast<std::size_t>(rows.max_agent_rows());
+  std::vector<double> sx(cap), sy(cap), sb(cap), ax, ay, b;
+  ax.reserve(64 * static_cast<std::size_t>(n)), ay.reserve(ax.capacity()), b.reserve(ax.capacity());
+  std::vector<std::size_t> offset(n + 1);
+  std::vector<Eigen::Vector2d> u(n);
+  double t_prepare = 0.0, t_rows = 0.0, t_qp = 0.0;
+  double checksum = 0.0;
+  for (int k = 0; k < steps; ++k) {
+    bench::Nominal(s);
+    ax.clear(), ay.clear(), b.clear();
+    const double t0 = bench::Now();
+    if (!rows.Prepare(s.p, s.v)) return;
+    const double t1 = bench::Now();
+    online::ZbfRowStats stats;
+    for (int i = 0; i < n; ++i) {
+      const int m = rows.AgentRows(i, s.p, s.v, sx, sy, sb, stats);
+      offset[i] = ax.size();
+      ax.insert(ax.end(), sx.begin(), sx.begin() + m);
+      ay.insert(ay.end(), sy.begin(), sy.begin() + m);
+      b.insert(b.end(), sb.begin(), sb.begin() + m);
+    }
+    offset[n] = ax.size();
+    const double t2 = bench::Now();
+    for (int i = 0; i < n; ++i) {
+      const std::size_t o = offset[i], m = offset[i + 1] - o;
+      const online::HalfPlanes hp({ax.data() + o, m}, {ay.data() + o, m}, {b.data() + o, m});
+      Eigen::Vector2d lo, hi;
+      rows.InputBounds(i, s.v, lo, hi);
+      const online::DenseQp2dResult r =
+          rows.box_only(i)
+              ? online::SolveDenseQp2d(s.u_nom[i], hp, Eigen::Vector2d::Constant(options.alpha[i]), options.qp)
+              : online::SolveDenseQp2d(s.u_nom[i], hp, lo, hi, options.qp);
+      u[i] = r.u;
+    }
+    const double t3 = bench::Now();
+    t_prepare += (t1 - t0) * 1e3 / steps, t_rows += (t2 - t1) * 1e3 / steps, t_qp += (t3 - t2) * 1e3 / steps;
+    for (int i = 0; i < n; ++i) checksum += u[i].sum();
+    bench::Advance(s, u);
+  }
+  const double total = t_prepare + t_rows + t_qp;
+  std::printf(
+      "  breakdown (capacity share, 1 thread, mean per step): Prepare (grid + bound test) %.3f ms (%.0f%%), rows %.3f "
+      "ms "
+      "(%.0f%%, %.3f us per agent), per-agent QPs %.3f ms (%.0f%%, %.3f us per agent); sum %.3f ms (checksum %.6f)\n",
+      t_prepare, 100.0 * t_prepare / total, t_rows, 100.0 * t_rows / total, t_rows * 1e3 / n, t_qp,
+      100.0 * t_qp / total, t_qp * 1e3 / n, total, checksum);
+}
 
 int main(int argc, char** argv) {
   const int steps = 20;
@@ -37,8 +105,8 @@ int main(int argc, char** argv) {
       double mean_ms = 0.0, median_ms = 0.0;
       std::vector<Eigen::Vector2d> u_all;  // every step's inputs
     };
-    Run runs[3] = {{"capacity share, 1 thread", online::ZbfShareRule::kCapacity, 1, 0.0, 0.0, {}},
-                   {"(6.22) share, 1 thread", online::ZbfShareRule::kAlphaRatio, 1, 0.0, 0.0, {}},
+    Run runs[3] = {{"capacity share", online::ZbfShareRule::kCapacity, 1, 0.0, 0.0, {}},
+                   {"(6.22) share", online::ZbfShareRule::kAlphaRatio, 1, 0.0, 0.0, {}},
                    {"capacity share", online::ZbfShareRule::kCapacity, threads, 0.0, 0.0, {}}};
     for (Run& run : runs) {
       bench::Scene s = bench::MakeScene(n, 7);
@@ -81,6 +149,7 @@ int main(int argc, char** argv) {
         "(median); inputs on %d threads %s those on 1\n",
         runs[0].mean_ms / runs[1].mean_ms, threads, runs[0].mean_ms / runs[2].mean_ms,
         runs[0].median_ms / runs[2].median_ms, threads, same ? "equal to the bit" : "DIFFER from");
+    Breakdown(n, steps);
     std::fflush(stdout);
   }
   return 0;
