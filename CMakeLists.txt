@@ -156,12 +156,31 @@ endif()
 if(CONCORD_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB concord_bench_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc")
+  # bench/sdp_ch2_vs_sdpa.cc times SDPA's library (Debian libsdpa-dev, a
+  # benchmark-only dependency, bench/README.md): built only when it is there.
+  find_library(CONCORD_SDPA_LIBRARY NAMES libsdpa.a sdpa)
+  find_path(CONCORD_SDPA_INCLUDE_DIR sdpa_call.h)
   foreach(src IN LISTS concord_bench_srcs)
     get_filename_component(stem ${src} NAME_WE)
+    if(stem STREQUAL "sdp_ch2_vs_sdpa")
+      if(NOT CONCORD_SDPA_LIBRARY OR NOT CONCORD_SDPA_INCLUDE_DIR)
+        message(STATUS "bench_sdp_ch2_vs_sdpa: SDPA's library not found (apt-get install libsdpa-dev), not built")
+        continue()
+      endif()
+    endif()
     add_executable(bench_${stem} ${src})
     target_link_libraries(bench_${stem} PRIVATE concord::problems concord::online concord::design
                           benchmark::benchmark concord_warnings)
-    target_compile_definitions(bench_${stem} PRIVATE CONCORD_DATA_DIR="${CONCORD_DATA_DIR}")
+    target_compile_definitions(bench_${stem} PRIVATE CONCORD_DATA_DIR="${CONCORD_DATA_DIR}"
+                               CONCORD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    if(stem STREQUAL "sdp_ch2_vs_sdpa")
+      # SDPA's own headers are not -Wextra clean: include them as SYSTEM. Its
+      # MUMPS and BLAS are the shared ones Ipopt uses, so both solvers run on
+      # the same linear algebra.
+      target_include_directories(bench_${stem} SYSTEM PRIVATE ${CONCORD_SDPA_INCLUDE_DIR})
+      target_link_libraries(bench_${stem} PRIVATE ${CONCORD_SDPA_LIBRARY} dmumps_seq mumps_common_seq mpiseq_seq
+                            pord_seq lapack blas gfortran Threads::Threads)
+    endif()
   endforeach()
 endif()
 

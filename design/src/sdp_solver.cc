@@ -52,6 +52,84 @@ enum class Exit { kTarget, kFeasibleFound, kPrimalInfeasible, kUnbounded, kItera
 // Newton steps without a better point).
 constexpr int kStallUpdates = 3;
 
+// The dual estimate at a point y of the path (barrier `bar` set at y, μ) with
+// Newton step dN of f_μ there: X = μ(W − W D(dN) W) (W = F⁻¹, symmetrised),
+// refined on the true residual F_i•X − c_i (phase II), projected onto
+// F_i•X = c_i late on the path; *corrected tells whether that X is PSD to a
+// tenth of the cone tolerance. Otherwise the estimate is μ W.
+Blocks DualEstimate(const SdpProblem& p, internal::SdpBarrier& bar, const Eigen::VectorXd& dN, const Eigen::VectorXd& y,
+                    double mu, bool phase1, const SdpSolverOptions& options,
+                    std::unique_ptr<internal::DualProjection>& proj, bool* corrected) {
+  const int m = p.num_variables();
+  Blocks W = bar.InverseBlocks();
+  Blocks WDW = bar.WDW(dN);
+  Blocks XN(W.size());
+  // Symmetrised: W D W is not exactly symmetric in floating point, and
+  // near the end its asymmetry is far above the cone tolerance.
+  for (size_t b = 0; b < W.size(); ++b) {
+    XN[b] = mu * (W[b] - WDW[b]);
+    XN[b] = 0.5 * (XN[b] + XN[b].transpose()).eval();
+  }
+  // Iterative refinement on the true residual r_i = F_i•X − c_i (the
+  // corrected X is linear in the step: F_i•(μ W D(δ) W) = (Hδ)_i).
+  if (!phase1 && dN.allFinite()) {
+    Eigen::VectorXd r(m);
+    for (int i = 1; i <= m; ++i) r(i - 1) = p.InnerProduct(i, XN) - p.c(i - 1);
+    for (int pass = 0; pass < 6; ++pass) {
+      const Eigen::VectorXd delta = bar.SolveHessian(r);
+      if (!delta.allFinite()) break;
+      const Blocks C = bar.WDW(delta);
+      Blocks trial(XN.size());
+      for (size_t b = 0; b < XN.size(); ++b) {
+        trial[b] = XN[b] - mu * C[b];
+        trial[b] = 0.5 * (trial[b] + trial[b].transpose()).eval();
+      }
+      Eigen::VectorXd r2(m);
+      for (int i = 1; i <= m; ++i) r2(i - 1) = p.InnerProduct(i, trial) - p.c(i - 1);
+      if (!(r2.norm() < r.norm())) break;
+      XN = std::move(trial);
+      r = r2;
+    }
+  }
+  // PSD by eigenvalues (to a tenth of the cone tolerance): a Cholesky
+  // test fails on PSD matrices whose spread of eigenvalues nears 1/ε.
+  *corrected = dN.allFinite() && MinEigenvalue(XN) >= -0.1 * options.cone_tolerance;
+  // Late on the path: least-squares projection onto F_i•X = c_i, kept
+  // when X stays PSD to well within the cone tolerance.
+  if (!phase1 && dN.allFinite() && mu * bar.degree() <= 1e-4 * (1.0 + std::abs(p.c.dot(y)))) {
+    if (!proj) proj = std::make_unique<internal::DualProjection>(p);
+    Blocks XP = XN;
+    if (proj->Project(XP) && MinEigenvalue(XP) >= -0.1 * options.cone_tolerance) {
+      XN = std::move(XP);
+      *corrected = true;
+    }
+  }
+  if (*corrected) {
+    return XN;
+  } else {
+    for (auto& B : W) B *= mu;
+    return W;
+  }
+}
+
+// Phase I (problem p1 of PhaseOneProblem, dual estimate X of all its
+// blocks): X without the t ≥ −τ block, scaled to tr X = 1, is a certificate
+// of primal infeasibility when F_0•X > 0 and ‖(F_i•X)_i‖₂ ≤ tol · F_0•X.
+bool PhaseOneCertificate(const SdpProblem& p1, const Blocks& X, double tol, Blocks* certificate) {
+  const int m = p1.num_variables();
+  const double dobj = p1.InnerProduct(0, X);
+  if (!(dobj > 0.0)) return false;
+  const size_t nb = X.size() - 1;  // without the t ≥ −τ block
+  double trX = 0.0;
+  for (size_t b = 0; b < nb; ++b) trX += X[b].trace();
+  Eigen::VectorXd r(m - 1);
+  for (int i = 1; i < m; ++i) r(i - 1) = p1.InnerProduct(i, X);
+  if (!(trX > 0.0 && r.norm() <= tol * dobj)) return false;
+  certificate->assign(X.begin(), X.begin() + nb);
+  for (auto& B : *certificate) B /= trX;
+  return true;
+}
+
 struct Run {
   const SdpSolverOptions& opt;
   Clock::time_point start;
@@ -145,64 +223,7 @@ struct Run {
         mu *= 10.0;
         continue;
       }
-      Blocks W = bar.InverseBlocks();
-      Blocks WDW = bar.WDW(dN);
-      Blocks XN(W.size());
-      // Symmetrised: W D W is not exactly symmetric in floating point, and
-      // near the end its asymmetry is far above the cone tolerance.
-      for (size_t b = 0; b < W.size(); ++b) {
-        XN[b] = mu * (W[b] - WDW[b]);
-        XN[b] = 0.5 * (XN[b] + XN[b].transpose()).eval();
-      }
-      // Iterative refinement on the true residual r_i = F_i•X − c_i (the
-      // corrected X is linear in the step: F_i•(μ W D(δ) W) = (Hδ)_i).
-      if (!phase1 && dN.allFinite()) {
-        Eigen::VectorXd r(m);
-        for (int i = 1; i <= m; ++i) r(i - 1) = p.InnerProduct(i, XN) - p.c(i - 1);
-        for (int pass = 0; pass < 6; ++pass) {
-          const Eigen::VectorXd delta = bar.SolveHessian(r);
-          if (!delta.allFinite()) break;
-          const Blocks C = bar.WDW(delta);
-          Blocks trial(XN.size());
-          for (size_t b = 0; b < XN.size(); ++b) {
-            trial[b] = XN[b] - mu * C[b];
-            trial[b] = 0.5 * (trial[b] + trial[b].transpose()).eval();
-          }
-          Eigen::VectorXd r2(m);
-          for (int i = 1; i <= m; ++i) r2(i - 1) = p.InnerProduct(i, trial) - p.c(i - 1);
-          if (!(r2.norm() < r.norm())) break;
-          XN = std::move(trial);
-          r = r2;
-        }
-      }
-      // PSD by eigenvalues (to a tenth of the cone tolerance): a Cholesky
-      // test fails on PSD matrices whose spread of eigenvalues nears 1/ε.
-      x_corrected = dN.allFinite() && MinEigenvalue(XN) >= -0.1 * opt.cone_tolerance;
-      if (trace_ && !phase1) {
-        const Blocks Zd = bar.FBlocks();
-        double xz = 0.0;
-        for (size_t b = 0; b < Zd.size(); ++b) xz += (XN[b].array() * Zd[b].array()).sum();
-        Eigen::VectorXd rr(m);
-        for (int i = 1; i <= m; ++i) rr(i - 1) = p.InnerProduct(i, XN) - p.c(i - 1);
-        std::fprintf(stderr, "[sdp]   XN: |r| %.2e y.r %.2e XZ %.2e lmin %.2e |y| %.2e |dN| %.2e\n", rr.norm(),
-                     y.dot(rr), xz, MinEigenvalue(XN), y.norm(), dN.norm());
-      }
-      // Late on the path: least-squares projection onto F_i•X = c_i, kept
-      // when X stays PSD to well within the cone tolerance.
-      if (!phase1 && dN.allFinite() && mu * bar.degree() <= 1e-4 * (1.0 + std::abs(p.c.dot(y)))) {
-        if (!proj) proj = std::make_unique<internal::DualProjection>(p);
-        Blocks XP = XN;
-        if (proj->Project(XP) && MinEigenvalue(XP) >= -0.1 * opt.cone_tolerance) {
-          XN = std::move(XP);
-          x_corrected = true;
-        }
-      }
-      if (x_corrected) {
-        X = std::move(XN);
-      } else {
-        for (auto& B : W) B *= mu;
-        X = std::move(W);
-      }
+      X = DualEstimate(p, bar, dN, y, mu, phase1, opt, proj, &x_corrected);
       // Trace bound active? In both phases it only matters when it binds or
       // its multiplier μ/s spoils dual feasibility (F_i•X = c_i − μ trF_i/s at
       // the centre; in phase I, c_i = 0 is what a certificate needs): a bound
@@ -239,17 +260,8 @@ struct Run {
       }
       if (phase1) {
         // Certificate of primal infeasibility: X ⪰ 0, F_i•X ≈ 0, F_0•X > 0.
-        if (dobj > 0.0) {
-          const size_t nb = X.size() - 1;  // without the t ≥ −τ block
-          double trX = 0.0;
-          for (size_t b = 0; b < nb; ++b) trX += X[b].trace();
-          Eigen::VectorXd r(m - 1);
-          for (int i = 1; i < m; ++i) r(i - 1) = p.InnerProduct(i, X);
-          if (trX > 0.0 && r.norm() <= opt.infeasibility_tolerance * dobj) {
-            res.primal_infeasibility_certificate.assign(X.begin(), X.begin() + nb);
-            for (auto& B : res.primal_infeasibility_certificate) B /= trX;
-            return Exit::kPrimalInfeasible;
-          }
+        if (PhaseOneCertificate(p, X, opt.infeasibility_tolerance, &res.primal_infeasibility_certificate)) {
+          return Exit::kPrimalInfeasible;
         }
       } else if (x_corrected) {
         const Blocks Z = bar.FBlocks();
@@ -437,6 +449,127 @@ SdpResult SolveSdp(const SdpProblem& problem, const SdpSolverOptions& options) {
 
 namespace {
 
+// The path handed to Ipopt once per phase (internal::IpoptWholePath). At
+// every accepted iterate, the barrier's Newton step at Ipopt's μ gives the
+// corrected dual estimate; phase II stops when it meets the targets, phase I
+// at t < 0 or a certificate. Returns true when `res` holds a final answer
+// (optimal, or a certificate of primal infeasibility); false leaves the
+// centring method to take over (res.iterations counts the steps spent here).
+bool SolveWholePath(const SdpProblem& problem, const SdpSolverOptions& options, Clock::time_point start,
+                    SdpResult& res) {
+  const int m = problem.num_variables();
+  const bool trace = std::getenv("CONCORD_SDP_TRACE") != nullptr;
+  internal::IpoptWholePath ipopt;
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+  std::unique_ptr<internal::DualProjection> proj;
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(m);
+  internal::SdpBarrier bar(problem);
+  double phase1_base = 0.0;
+  if (!bar.SetPoint(y)) {
+    const double lmin = MinEigenvalue(problem.EvaluateF(y));
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(m + 1);
+    z(m) = 1.1 * std::max(0.0, -lmin) + 1.0;
+    const SdpProblem p1 = PhaseOneProblem(problem, z(m));
+    internal::SdpBarrier bar1(p1);
+    bar1.SetPoint(z);
+    double tr0 = 0.0;
+    for (const auto& B : bar1.FBlocks()) tr0 += B.trace();
+    phase1_base = std::max(1.0, tr0);
+    bar1.set_trace_bound(options.phase1_retry_trace_bound_factor * phase1_base);
+    if (!bar1.SetPoint(z)) return false;
+    bool feasible = false, certified = false;
+    Eigen::VectorXd dN;
+    const auto stop = [&](const Eigen::VectorXd& v, double mu) {
+      if (v(m) < 0.0) return feasible = true;
+      bar1.RescaleMu(mu);
+      double dec = 0.0;
+      if (!bar1.NewtonStep(dN, dec) || dec > 1.0) return false;
+      bool corrected = false;
+      const Blocks X = DualEstimate(p1, bar1, dN, v, mu, true, options, proj, &corrected);
+      return certified = corrected && PhaseOneCertificate(p1, X, options.infeasibility_tolerance,
+                                                          &res.primal_infeasibility_certificate);
+    };
+    internal::WholeSolveSettings st;
+    st.mu_init = internal::IpoptWholePath::Order(bar1) * z(m) / p1.total_dimension();
+    st.max_iter = std::max(1, options.max_newton_iterations / 4);
+    st.time_limit_s = std::max(1e-3, options.time_limit_s - elapsed());
+    const internal::WholeSolveResult r = ipopt.Solve(bar1, z, st, stop);
+    res.iterations += r.iterations;
+    res.phase1_iterations += r.iterations;
+    res.ipopt_status = r.ipopt_status;
+    res.ipopt_status_name = r.ipopt_status_name;
+    if (trace) {
+      std::fprintf(stderr, "[sdp] whole-path ph1: %d Ipopt iterations, %s, t = %.3e%s\n", r.iterations,
+                   r.ipopt_status_name.c_str(), z(m), certified ? ", certificate" : "");
+    }
+    if (certified) {
+      res.status = Status::kPrimalInfeasible;
+      res.message = "phase I: no y with F(y) ⪰ 0 (certificate X: tr X = 1, F_i•X ≈ 0, F_0•X = " +
+                    std::to_string(problem.InnerProduct(0, res.primal_infeasibility_certificate)) + ")";
+      return true;
+    }
+    res.primal_infeasibility_certificate.clear();
+    if (!feasible) return false;
+    y = z.head(m);
+    if (!bar.SetPoint(y)) return false;
+  }
+  // Phase II (trace scale as in the centring method).
+  proj.reset();
+  double tr0 = 0.0;
+  for (const auto& B : bar.FBlocks()) tr0 += B.trace();
+  const double base = phase1_base > 0.0 ? std::max(phase1_base, std::min(tr0, 10.0 * phase1_base)) : std::max(1.0, tr0);
+  bar.set_trace_bound(options.trace_bound_factor * base);
+  if (!bar.SetPoint(y)) return false;
+  Eigen::VectorXd a(m);
+  bar.BarrierGradient(a);
+  double mu0 = a.squaredNorm() > 0.0 ? problem.c.dot(a) / a.squaredNorm() : 0.0;
+  const double mu_floor = (1.0 + std::abs(problem.c.dot(y))) / problem.total_dimension();
+  if (!(mu0 > 1e-3 * mu_floor)) mu0 = mu_floor;
+  const double c1 = 1.0 + problem.c.lpNorm<1>();
+  Blocks best_X;
+  Eigen::VectorXd best_y, dN;
+  const auto stop = [&](const Eigen::VectorXd& v, double mu) {
+    bar.RescaleMu(mu);
+    double dec = 0.0;
+    if (!bar.NewtonStep(dN, dec) || dec > 1.0) return false;
+    bool corrected = false;
+    Blocks X = DualEstimate(problem, bar, dN, v, mu, false, options, proj, &corrected);
+    if (!corrected) return false;
+    const Blocks Z = bar.FBlocks();
+    double xz = 0.0;
+    for (size_t b = 0; b < Z.size(); ++b) xz += (X[b].array() * Z[b].array()).sum();
+    const double pobj = problem.c.dot(v), dobj = problem.InnerProduct(0, X);
+    const double denom = 1.0 + std::abs(pobj) + std::abs(dobj);
+    Eigen::VectorXd r(m);
+    for (int i = 1; i <= m; ++i) r(i - 1) = problem.InnerProduct(i, X) - problem.c(i - 1);
+    if (xz / denom <= options.target_gap && std::abs(pobj - dobj) / denom <= options.target_gap &&
+        r.norm() / c1 <= options.target_feasibility) {
+      best_X = std::move(X);
+      best_y = v;
+      return true;
+    }
+    return false;
+  };
+  internal::WholeSolveSettings st;
+  st.mu_init = internal::IpoptWholePath::Order(bar) * mu0;
+  st.max_iter = std::max(1, options.max_newton_iterations - res.iterations);
+  st.time_limit_s = std::max(1e-3, options.time_limit_s - elapsed());
+  const internal::WholeSolveResult r = ipopt.Solve(bar, y, st, stop);
+  res.iterations += r.iterations;
+  res.ipopt_status = r.ipopt_status;
+  res.ipopt_status_name = r.ipopt_status_name;
+  if (trace) {
+    std::fprintf(stderr, "[sdp] whole-path ph2: %d Ipopt iterations, %s, targets %s\n", r.iterations,
+                 r.ipopt_status_name.c_str(), best_X.empty() ? "not met" : "met");
+  }
+  if (best_X.empty()) return false;
+  FillPoint(problem, best_y, best_X, res);
+  if (!res.dimacs.Within(options.optimal_tolerance, options.cone_tolerance) || !(MinEigenvalue(res.Z) > 0.0))
+    return false;
+  res.status = Status::kSolved;
+  return true;
+}
+
 SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& options, bool check_unbounded) {
   SdpResult res;
   Run run{options,
@@ -462,6 +595,15 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
     res.message = "no variables";
     res.status = Status::kInvalidInput;
     throw std::invalid_argument("SolveSdp expects at least one variable (m ≥ 1), got m = 0");
+  }
+
+  if (!std::getenv("CONCORD_SDP_NO_WHOLE_PATH")) {
+    if (SolveWholePath(problem, options, run.start, res)) return finish();
+    // Fall back to the path-following method (Newton steps so far are kept).
+    const int its = res.iterations, its1 = res.phase1_iterations;
+    res = SdpResult{};
+    res.iterations = its;
+    res.phase1_iterations = its1;
   }
 
   // ---- Phase I: a strictly feasible y.

@@ -7,6 +7,7 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 namespace concord::design::internal {
@@ -175,39 +176,221 @@ CentringResult IpoptCentring::Centre(SdpBarrier& barrier, Eigen::VectorXd& y, do
   if (Ipopt::IsValid(stats)) r.iterations = stats->IterationCount();
   r.stopped_by_user = nlp->stopped();
   r.converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level || r.stopped_by_user;
-  switch (st) {
-    case Ipopt::Solve_Succeeded:
-      r.ipopt_status_name = "Solve_Succeeded";
-      break;
-    case Ipopt::Solved_To_Acceptable_Level:
-      r.ipopt_status_name = "Solved_To_Acceptable_Level";
-      break;
-    case Ipopt::Maximum_Iterations_Exceeded:
-      r.ipopt_status_name = "Maximum_Iterations_Exceeded";
-      break;
-    case Ipopt::User_Requested_Stop:
-      r.ipopt_status_name = "User_Requested_Stop";
-      break;
-    case Ipopt::Search_Direction_Becomes_Too_Small:
-      r.ipopt_status_name = "Search_Direction_Becomes_Too_Small";
-      break;
-    case Ipopt::Restoration_Failed:
-      r.ipopt_status_name = "Restoration_Failed";
-      break;
-    case Ipopt::Error_In_Step_Computation:
-      r.ipopt_status_name = "Error_In_Step_Computation";
-      break;
-    case Ipopt::Invalid_Number_Detected:
-      r.ipopt_status_name = "Invalid_Number_Detected";
-      break;
-    case Ipopt::Diverging_Iterates:
-      r.ipopt_status_name = "Diverging_Iterates";
-      break;
-    default:
-      r.ipopt_status_name = "Ipopt status " + std::to_string(r.ipopt_status);
-      break;
-  }
+  r.ipopt_status_name = IpoptStatusName(r.ipopt_status);
   // Whatever Ipopt returned, leave the barrier at y.
+  barrier.SetPoint(y);
+  return r;
+}
+
+std::string IpoptStatusName(int status) {
+  switch (static_cast<Ipopt::ApplicationReturnStatus>(status)) {
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    default:
+      return "Ipopt status " + std::to_string(status);
+  }
+}
+
+namespace {
+
+// Copies an Ipopt vector (a DenseVector, possibly homogeneous) into v.
+bool CopyDense(const Ipopt::Vector& in, Eigen::VectorXd& v) {
+  const Ipopt::DenseVector* dv = dynamic_cast<const Ipopt::DenseVector*>(&in);
+  if (dv == nullptr) return false;
+  v.resize(in.Dim());
+  if (dv->IsHomogeneous()) {
+    v.setConstant(dv->Scalar());
+  } else {
+    const Number* p = dv->Values();
+    for (Index i = 0; i < v.size(); ++i) v(i) = p[i];
+  }
+  return true;
+}
+
+// minimise cᵀy s.t. g(y) = exp(φ(y)/ν) ≥ 0 (see ipopt_barrier.h); variables free.
+class WholeTnlp : public Ipopt::TNLP {
+ public:
+  using Stop = std::function<bool(const Eigen::VectorXd&, double)>;
+  WholeTnlp(SdpBarrier& barrier, Eigen::VectorXd& y, double lambda0, const Stop& stop)
+      : b_(barrier), y_(y), lambda0_(lambda0), stop_(stop), nu_(IpoptWholePath::Order(barrier)) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& index_style) override {
+    n = b_.num_variables();
+    m = 1;
+    nnz_jac_g = n;
+    nnz_h_lag = n * (n + 1) / 2;
+    index_style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index, Number* g_l, Number* g_u) override {
+    for (Index i = 0; i < n; ++i) x_l[i] = -1e30, x_u[i] = 1e30;
+    g_l[0] = 0.0;
+    g_u[0] = 1e30;
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U, Index,
+                          bool init_lambda, Number* lambda) override {
+    if (init_x) {
+      for (Index i = 0; i < n; ++i) x[i] = y_(i);
+    }
+    if (init_z) {
+      for (Index i = 0; i < n; ++i) z_L[i] = z_U[i] = 0.0;
+    }
+    if (init_lambda) lambda[0] = lambda0_;
+    return true;
+  }
+  // g at x (false outside the cone).
+  bool G(const Number* x, double& g) {
+    if (!b_.SetPoint(Eigen::Map<const Eigen::VectorXd>(x, b_.num_variables()))) return false;
+    g = std::exp(b_.LogBarrier() / nu_);
+    return std::isfinite(g) && g > 0.0;
+  }
+  bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
+    obj_value = b_.c().dot(Eigen::Map<const Eigen::VectorXd>(x, n));
+    return true;
+  }
+  bool eval_grad_f(Index n, const Number*, bool, Number* grad_f) override {
+    for (Index i = 0; i < n; ++i) grad_f[i] = b_.c()(i);
+    return true;
+  }
+  bool eval_g(Index, const Number* x, bool, Index, Number* g) override { return G(x, g[0]); }
+  bool eval_jac_g(Index n, const Number* x, bool, Index, Index, Index* iRow, Index* jCol, Number* values) override {
+    if (values == nullptr) {
+      for (Index i = 0; i < n; ++i) iRow[i] = 0, jCol[i] = i;
+      return true;
+    }
+    double g;
+    if (!G(x, g)) return false;
+    a_.resize(n);
+    b_.BarrierGradient(a_);
+    for (Index i = 0; i < n; ++i) values[i] = g / nu_ * a_(i);
+    return a_.allFinite();
+  }
+  bool eval_h(Index n, const Number* x, bool, Number, Index, const Number* lambda, bool, Index, Index* iRow,
+              Index* jCol, Number* values) override {
+    if (values == nullptr) {
+      Index k = 0;
+      for (Index i = 0; i < n; ++i) {
+        for (Index j = 0; j <= i; ++j) iRow[k] = i, jCol[k] = j, ++k;
+      }
+      return true;
+    }
+    double g;
+    if (!G(x, g)) return false;
+    b_.RescaleMu(1.0);
+    const Eigen::MatrixXd& H = b_.CachedHessian();  // ∇²(−φ)
+    a_.resize(n);
+    b_.BarrierGradient(a_);
+    const double w = lambda[0] * g / nu_;  // λ∇²g = w (−∇²(−φ) + ∇φ∇φᵀ/ν)
+    Index k = 0;
+    for (Index i = 0; i < n; ++i) {
+      for (Index j = 0; j <= i; ++j) values[k++] = w * (a_(i) * a_(j) / nu_ - H(i, j));
+    }
+    return H.allFinite();
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index, Number, Number, Number, Number, Number, Number, Number,
+                             Number, Index, const Ipopt::IpoptData* ip_data,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    if (mode != Ipopt::RegularMode || ip_data == nullptr || !stop_) return true;
+    Eigen::VectorXd x, l;
+    if (!CopyDense(*ip_data->curr()->x(), x) || !CopyDense(*ip_data->curr()->y_d(), l) || l.size() != 1) return true;
+    double g;
+    if (!G(x.data(), g)) return true;
+    y_ = x;
+    const double mu = std::abs(l(0)) * g / nu_;
+    if (stop_(x, mu)) {
+      stopped_ = true;
+      return false;
+    }
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*, const Number*, Index,
+                         const Number*, const Number*, Number, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    if (stopped_) return;
+    Eigen::Map<const Eigen::VectorXd> xv(x, n);
+    if (xv.allFinite() && b_.SetPoint(xv)) y_ = xv;
+  }
+  bool stopped() const { return stopped_; }
+
+ private:
+  SdpBarrier& b_;
+  Eigen::VectorXd& y_;
+  double lambda0_;
+  const Stop& stop_;
+  double nu_;
+  Eigen::VectorXd a_;
+  bool stopped_ = false;
+};
+
+}  // namespace
+
+struct IpoptWholePath::Impl {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+};
+
+IpoptWholePath::IpoptWholePath() : impl_(std::make_unique<Impl>()) {
+  impl_->app = IpoptApplicationFactory();
+  Ipopt::OptionsList& o = *impl_->app->Options();
+  o.SetStringValue("sb", "yes");  // no banner on stdout (Ipopt 3.11 prints it even at print_level 0)
+  o.SetIntegerValue("print_level", std::getenv("CONCORD_SDP_IPOPT_PRINT") ? 5 : 0);
+  o.SetStringValue("hessian_approximation", "exact");
+  o.SetStringValue("nlp_scaling_method", "none");
+  o.SetIntegerValue("mumps_mem_percent", 20);  // see IpoptCentring
+  const char* strategy = std::getenv("CONCORD_SDP_MU_STRATEGY");
+  o.SetStringValue("mu_strategy", strategy ? strategy : "monotone");
+  o.SetStringValue("warm_start_init_point", "yes");
+  o.SetNumericValue("warm_start_bound_push", 1e-12);
+  o.SetNumericValue("warm_start_mult_bound_push", 1e-12);
+  o.SetNumericValue("warm_start_slack_bound_push", 1e-12);
+  o.SetNumericValue("warm_start_slack_bound_frac", 1e-12);
+  o.SetNumericValue("warm_start_bound_frac", 1e-12);
+  impl_->app->Initialize();
+}
+
+IpoptWholePath::~IpoptWholePath() = default;
+
+double IpoptWholePath::Order(const SdpBarrier& barrier) {
+  return barrier.degree() + (std::isfinite(barrier.trace_bound()) ? 1.0 : 0.0);
+}
+
+WholeSolveResult IpoptWholePath::Solve(SdpBarrier& barrier, Eigen::VectorXd& y, const WholeSolveSettings& settings,
+                                       const std::function<bool(const Eigen::VectorXd&, double)>& stop) {
+  WholeSolveResult r;
+  Ipopt::OptionsList& o = *impl_->app->Options();
+  o.SetNumericValue("tol", settings.tol);
+  o.SetIntegerValue("max_iter", settings.max_iter);
+  o.SetNumericValue("mu_init", settings.mu_init);
+  o.SetNumericValue("max_cpu_time", settings.time_limit_s);
+  if (!barrier.SetPoint(y)) return r;
+  const double g0 = std::exp(barrier.LogBarrier() / Order(barrier));
+  Ipopt::SmartPtr<WholeTnlp> nlp = new WholeTnlp(barrier, y, -settings.mu_init / g0, stop);
+  const Ipopt::ApplicationReturnStatus st = impl_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
+  r.ipopt_status = static_cast<int>(st);
+  r.ipopt_status_name = IpoptStatusName(r.ipopt_status);
+  Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = impl_->app->Statistics();
+  if (Ipopt::IsValid(stats)) r.iterations = stats->IterationCount();
+  r.stopped_by_user = nlp->stopped();
   barrier.SetPoint(y);
   return r;
 }
