@@ -111,12 +111,6 @@ double SdpBarrier::Value() const {
   return v;
 }
 
-double SdpBarrier::LogBarrier() const {
-  double logdet = 0.0;
-  for (const Block& B : blocks_) logdet += B.logdet;
-  return std::isfinite(R_) ? logdet + std::log(s_) : logdet;
-}
-
 void SdpBarrier::BarrierGradient(Eigen::Ref<Eigen::VectorXd> a) const {
   a.setZero();
   for (const Block& B : blocks_) {

@@ -16,7 +16,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include <cmath>
 #include <vector>
 
 #include "concord/design/sdp_problem.h"
@@ -34,15 +33,6 @@ class SdpBarrier {
     mu_ = mu;
   }
   double mu() const { return mu_; }
-  // Sets μ keeping the Hessian and its factor at the current point (both
-  // scale with μ; the Jacobi-scaled factor is unchanged).
-  void RescaleMu(double mu) {
-    if (hessian_ready_) H_ *= mu / mu_;
-    if (factor_ready_) hd_ *= std::sqrt(mu_ / mu);
-    mu_ = mu;
-  }
-  // φ(y) = log det F(y) + log s(y) (the barrier without μ and cᵀy).
-  double LogBarrier() const;
   // R of the trace bound; infinity disables it.
   void set_trace_bound(double R) {
     R_ = R;
