@@ -102,6 +102,7 @@ struct SearchContext {
 
 double Objective(const Eigen::MatrixXd& K, SearchContext& ctx) {
   ++ctx.evaluations;
+  ctx.result->evaluated_gains.push_back(K);
   const AnalysisResult a = SolveAnalysisLmi(*ctx.data, K, ctx.options->lmi);
   if (a.certified()) {
     if (!ctx.result->best.certified() || a.gamma < ctx.result->best.gamma) ctx.result->best = a;

@@ -36,9 +36,10 @@ struct GainSearchResult {
   Eigen::MatrixXd K0;                         // start the NLopt run used (best of the given starts)
   Eigen::MatrixXd K;                          // best certified gain (empty when none)
   double gamma = std::numeric_limits<double>::quiet_NaN();
-  AnalysisResult best;   // the analysis solve at K
-  int evaluations = 0;   // objective evaluations, starts included
-  int nlopt_result = 0;  // NLopt's return code (backend detail)
+  AnalysisResult best;                           // the analysis solve at K
+  int evaluations = 0;                           // objective evaluations, starts included
+  std::vector<Eigen::MatrixXd> evaluated_gains;  // the K of each evaluation, in order (starts first)
+  int nlopt_result = 0;                          // NLopt's return code (backend detail)
   std::string message;
   bool certified() const { return status == Status::kSolved && best.certified(); }
 };
