@@ -8,7 +8,7 @@
 //   bench_sdp_ch2_vs_sdpa [R=50] [FILE.dat-s ...]
 //
 // Default files: the (2.19) exports of tests/design/data/chapter2_grid
-// at (ε, τ_M) = (0, 0.5) and (0.1, 0.5). SDPA is a benchmark-only
+// at (ε, τ_M) = (0, 0.5), (0, 1) and (0.1, 0.5). SDPA is a benchmark-only
 // dependency (bench/README.md): this program is built only when CMake
 // finds /usr/lib/libsdpa.a.
 #include <sdpa_call.h>
@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
   }
   if (files.empty()) {
     const std::string dir = std::string(CONCORD_SOURCE_DIR) + "/tests/design/data/chapter2_grid/";
-    files = {dir + "lmi219_eps0.0_tau0.5.dat-s", dir + "lmi219_eps0.1_tau0.5.dat-s"};
+    files = {dir + "lmi219_eps0_tau0.5.dat-s", dir + "lmi219_eps0_tau1.dat-s", dir + "lmi219_eps0.1_tau0.5.dat-s"};
   }
   std::printf("concord SolveSdp vs SDPA %s library, in process, median wall time of %d solves each\n", "7.3", reps);
   std::printf("%-28s | %-12s %5s %14s %10s | %-8s %5s %14s %10s | %7s\n", "problem", "concord", "iters", "objective",
