@@ -40,24 +40,13 @@
 #include "concord/design/theorem_2_1_analysis.h"
 #include "concord/design/theorem_2_1_search.h"
 #include "concord/models/chemical_reactor.h"
+#include "design/section_2_4_data.h"
 #include "support/checkers.h"
 
 namespace concord::design {
 namespace {
 
-Theorem21Data Section24(double eps, double tau) {
-  const models::LinearDelayModel m = models::PrintedReactorModel231();
-  Theorem21Data d;
-  d.A = m.A;
-  d.Ad = m.A_d;
-  d.B = m.B;
-  d.D = m.D;
-  d.M = PseudoInverseM(m.B);
-  d.lambdas = {1.0, 4.0};  // the ring of Fig. 2.1: smallest and largest non-zero eigenvalues
-  d.epsilon = eps;
-  d.tau_max = tau;
-  return d;
-}
+using testdata::Section24;
 
 std::string Num(double v) {
   char b[32];
