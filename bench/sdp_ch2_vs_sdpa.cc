@@ -23,6 +23,7 @@
 
 #include "concord/design/sdp_solver.h"
 #include "concord/design/sdpa_format.h"
+#include "concord/problems/command_line_contract.h"
 
 namespace {
 
@@ -81,7 +82,7 @@ Outcome RunConcord(const concord::design::SdpProblem& p) {
   const auto t0 = Clock::now();
   const concord::design::SdpResult r = concord::design::SolveSdp(p);
   o.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  o.status = std::string(concord::StatusWordSdp(r.status));
+  o.status = std::string(concord::problems::StatusWordSdp(r.status));
   o.iterations = r.iterations;
   o.objective = r.primal_objective;
   return o;

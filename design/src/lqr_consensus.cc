@@ -4,14 +4,16 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "concord/models/options_check.h"
+
 namespace concord::design {
 
-Status LqrConsensusOptions::Validate(std::string* message) const {
-  if (!(coupling_gain_factor > 0.0) || !std::isfinite(coupling_gain_factor)) {
-    if (message) *message = "LqrConsensusOptions.coupling_gain_factor must be finite and > 0";
-    return Status::kInvalidInput;
-  }
-  return riccati.Validate(message);
+Status LqrConsensusOptions::Validate(std::string* why) const {
+  std::string inner;
+  return models::OptionsCheck("LqrConsensusOptions", why)
+      .Positive("coupling_gain_factor", coupling_gain_factor)
+      .Nested("riccati", riccati.Validate(&inner), inner)
+      .status();
 }
 
 std::string LqrConsensusResult::Summary() const {
@@ -20,26 +22,6 @@ std::string LqrConsensusResult::Summary() const {
                 std::string(StatusName(status)).c_str(), c, c_min, lemma_6_1_hurwitz ? "Hurwitz" : "NOT Hurwitz",
                 lemma_6_1_max_real_part, riccati.Summary().c_str());
   return buf;
-}
-
-Eigen::VectorXd ConsensusModeAbscissae(const Eigen::Ref<const Eigen::MatrixXd>& A,
-                                       const Eigen::Ref<const Eigen::MatrixXd>& B,
-                                       const Eigen::Ref<const Eigen::MatrixXd>& K, double c,
-                                       const Eigen::Ref<const Eigen::VectorXcd>& eigenvalues) {
-  if (A.rows() != A.cols() || B.rows() != A.rows() || K.rows() != B.cols() || K.cols() != A.rows())
-    throw std::invalid_argument("ConsensusModeAbscissae expects A n×n, B n×m, K m×n, got A " +
-                                std::to_string(A.rows()) + "×" + std::to_string(A.cols()) + ", B " +
-                                std::to_string(B.rows()) + "×" + std::to_string(B.cols()) + ", K " +
-                                std::to_string(K.rows()) + "×" + std::to_string(K.cols()));
-  Eigen::VectorXd abscissa(eigenvalues.size());
-  const Eigen::MatrixXcd Ac = A.cast<std::complex<double>>();
-  const Eigen::MatrixXcd BK = (B * K).cast<std::complex<double>>();
-  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
-    const Eigen::MatrixXcd Mi = Ac - (c * eigenvalues(i)) * BK;  // A − cλ_iBK (Lemma 6.1)
-    Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(Mi, false);
-    abscissa(i) = es.eigenvalues().real().maxCoeff();
-  }
-  return abscissa;
 }
 
 LqrConsensusResult DesignLqrConsensus(const Eigen::Ref<const Eigen::MatrixXd>& A,

@@ -59,5 +59,19 @@ controller:
   filter: {rho: [1.0, 1.0], k: [20.0, 30.0], beta: [1.0, 10.0]}   # (5.19)
   rbf: {nodes: 61, lower: -3.0, upper: 3.0, width: 0.1, layout: diagonal}
   # Simulation only (not the law): Rosenbrock 4, tolerance 1e-5 (the defaults; see
-  # problems/src/chapter5_simulator.cc for why an implicit method and this tolerance).
+  # problems/src/chapter5_scenario.cc for why an implicit method and this tolerance).
   integrator: {method: rosenbrock4, tolerance: 1.0e-5}
+
+# Section 5.4's guarantee, judged by the report against this run (thesis_claim.h).
+thesis_claims:
+  - id: constraint_5_32
+    section: "5.4"
+    equation: "(5.32)"
+    statement: "the outputs stay inside the time-varying asymmetric constraints with every signal bounded, whatever the control directions"
+    value: 0.0
+    relation: above
+    concord: simulation.min_constraint_margin
+    premises:
+      - {path: simulation.status, word: completed, refuted_by: [non_finite, constraint_violated]}
+    evidence: [simulation.failure, simulation.gain_signs, simulation.tracking_rms_last_20pct]
+    min_horizon_s: 30

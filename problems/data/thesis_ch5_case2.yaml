@@ -71,10 +71,24 @@ controller:
   # because the error estimate is dominated by x_{i,2}, which the step-2 loop slaves
   # to alpha_{i,1} at rates 4.5e4 ... 3e7 1/s; their local errors decay before they
   # reach the outputs. Measured against a 1e-6 run over the first second: outputs
-  # within 8e-5 (1.2e-5 at t > 0.8 s), see problems/src/chapter5_simulator.cc.
+  # within 8e-5 (1.2e-5 at t > 0.8 s), see problems/src/chapter5_scenario.cc.
   integrator: {method: rosenbrock4, tolerance: 1.0e-5, x2_tolerance: 1.0e-3}
 
 # CHOICE: `concord reproduce` runs the first 10 s of case 2 (about 36 s of CPU in
 # Release, ~56 000 steps); the full 30 s cost about 1.9 min (~193 000 steps), which
 # `concord simulate` runs.
 output: {reproduce_horizon_s: 10.0}
+
+# Section 5.4's guarantee, judged by the report against this run (thesis_claim.h).
+thesis_claims:
+  - id: constraint_5_32
+    section: "5.4"
+    equation: "(5.32)"
+    statement: "the outputs stay inside the time-varying asymmetric constraints with every signal bounded, whatever the control directions"
+    value: 0.0
+    relation: above
+    concord: simulation.min_constraint_margin
+    premises:
+      - {path: simulation.status, word: completed, refuted_by: [non_finite, constraint_violated]}
+    evidence: [simulation.failure, simulation.gain_signs, simulation.tracking_rms_last_20pct]
+    min_horizon_s: 10

@@ -204,11 +204,11 @@ void CheckAgainstReferences(const std::string& file, const SdpProblem& p, const 
     }
     EXPECT_EQ(why, "") << file << ": the independent re-check failed";
   } else {
-    ++tally.undecided_by_status[std::string(StatusWordSdp(r.status))];
+    ++tally.undecided_by_status[std::string(StatusName(r.status))];
     if (!why.empty()) {
       ++tally.undecided_claims_failing_recheck;
       std::printf("[chapter2 grid] %s: %s claim fails the re-check:%s\n", file.c_str(),
-                  std::string(StatusWordSdp(r.status)).c_str(), why.c_str());
+                  std::string(StatusName(r.status)).c_str(), why.c_str());
     }
   }
 }

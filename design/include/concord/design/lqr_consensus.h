@@ -16,6 +16,7 @@
 #include <string>
 
 #include "concord/design/riccati.h"
+#include "concord/gains/lemma_6_1.h"
 #include "concord/models/graph.h"
 
 namespace concord::design {
@@ -26,7 +27,8 @@ struct LqrConsensusOptions {
   double coupling_gain_factor = 1.0;
   RiccatiOptions riccati;
 
-  [[nodiscard]] Status Validate(std::string* message = nullptr) const;
+  // kSolved, or kInvalidInput with *why naming the field, its value and the rule.
+  [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
 struct LqrConsensusResult {
@@ -58,10 +60,7 @@ LqrConsensusResult DesignLqrConsensus(const Eigen::Ref<const Eigen::MatrixXd>& A
                                       const Eigen::Ref<const Eigen::MatrixXd>& R, const models::Graph& graph,
                                       const LqrConsensusOptions& options = {});
 
-// Lemma 6.1 on its own: spectral abscissa of A − cλ_iBK for each λ_i.
-Eigen::VectorXd ConsensusModeAbscissae(const Eigen::Ref<const Eigen::MatrixXd>& A,
-                                       const Eigen::Ref<const Eigen::MatrixXd>& B,
-                                       const Eigen::Ref<const Eigen::MatrixXd>& K, double c,
-                                       const Eigen::Ref<const Eigen::VectorXcd>& eigenvalues);
+// Lemma 6.1 on its own (shared with the gains reader).
+using gains::ConsensusModeAbscissae;
 
 }  // namespace concord::design

@@ -30,17 +30,8 @@
 
 namespace concord::design {
 
-struct AnalysisVariables {
-  Eigen::MatrixXd P, Q, R, Z, Psi;  // n×n (Psi empty in the ε = 0 form)
-  double gamma2 = std::numeric_limits<double>::quiet_NaN();
-};
-
-// Φ_a(λ) for gain K, assembled directly (plain Eigen, no LMI layer).
-Eigen::MatrixXd AssembleAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
-                                    const AnalysisVariables& v, double lambda);
-// λ_min(−Φ_a(λ_i)) for each λ_i and λ_min of P, Q, R, Z, Ψ (> 0 = satisfied).
-LmiCertificate CheckAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
-                                const AnalysisVariables& v);
+using gains::AssembleAnalysisLmi;
+using gains::CheckAnalysisLmi;
 
 struct AnalysisResult {
   Status status = Status::kNumericalFailure;                // downgraded to kSolvedInaccurate when the check fails
@@ -61,6 +52,10 @@ LmiProblem BuildAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Ei
                             const Theorem21Options& options = {});
 AnalysisResult SolveAnalysisLmi(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
                                 const Theorem21Options& options = {});
+// Writes the SDP of the analysis condition for K in SDPA sparse format
+// (objective γ²), so that CSDP or SDPA can re-solve it.
+void ExportAnalysisLmiSdpa(const Theorem21Data& data, const Eigen::Ref<const Eigen::MatrixXd>& K,
+                           const std::string& path, const Theorem21Options& options = {});
 // Infeasibility measure for a gain search: min s s.t. Φ_a(λ_i) ⪯ s I,
 // P, Q, R, Z, Ψ ⪰ I, tr(P + Q + R + Z + Ψ) ≤ trace_bound, 0 ≤ γ² ≤ 1e4
 // (s < 0 ⇔ the condition is feasible up to that normalisation). NaN when
