@@ -40,8 +40,8 @@
 #include "concord/design/theorem_2_1_analysis.h"
 #include "concord/design/theorem_2_1_search.h"
 #include "concord/models/chemical_reactor.h"
-#include "design/section_2_4_data.h"
 #include "support/checkers.h"
+#include "support/section_2_4_data.h"
 
 namespace concord::design {
 namespace {
