@@ -324,7 +324,8 @@ if(CONCORD_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB concord_bench_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc")
   # bench/sdp_ch2_vs_sdpa.cc times SDPA's library (Debian libsdpa-dev, a
-  # benchmark-only dependency, bench/README.md): built only when it is there.
+  # benchmark-only dependency, README.md "Building by hand"): built only when
+  # it is there.
   find_library(CONCORD_SDPA_LIBRARY NAMES libsdpa.a sdpa)
   find_path(CONCORD_SDPA_INCLUDE_DIR sdpa_call.h)
   foreach(src IN LISTS concord_bench_srcs)

@@ -9,8 +9,8 @@
 //
 // Default files: the (2.19) exports of tests/design/data/chapter2_grid
 // at (ε, τ_M) = (0, 0.5), (0, 1) and (0.1, 0.5). SDPA is a benchmark-only
-// dependency (bench/README.md): this program is built only when CMake
-// finds /usr/lib/libsdpa.a.
+// dependency (README.md, "Building by hand"): this program is built only
+// when CMake finds /usr/lib/libsdpa.a.
 #include <sdpa_call.h>
 
 #include <algorithm>
