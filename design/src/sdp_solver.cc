@@ -54,6 +54,84 @@ enum class Exit { kTarget, kFeasibleFound, kPrimalInfeasible, kUnbounded, kItera
 // Newton steps without a better point).
 constexpr int kStallUpdates = 3;
 
+// The dual estimate at a point y of the path (barrier `bar` set at y, μ) with
+// Newton step dN of f_μ there: X = μ(W − W D(dN) W) (W = F⁻¹, symmetrised),
+// refined on the true residual F_i•X − c_i (phase II), projected onto
+// F_i•X = c_i late on the path; *corrected tells whether that X is PSD to a
+// tenth of the cone tolerance. Otherwise the estimate is μ W.
+Blocks DualEstimate(const SdpProblem& p, internal::SdpBarrier& bar, const Eigen::VectorXd& dN, const Eigen::VectorXd& y,
+                    double mu, bool phase1, const SdpSolverOptions& options,
+                    std::unique_ptr<internal::DualProjection>& proj, bool* corrected) {
+  const int m = p.num_variables();
+  Blocks W = bar.InverseBlocks();
+  Blocks WDW = bar.WDW(dN);
+  Blocks XN(W.size());
+  // Symmetrised: W D W is not exactly symmetric in floating point, and
+  // near the end its asymmetry is far above the cone tolerance.
+  for (size_t b = 0; b < W.size(); ++b) {
+    XN[b] = mu * (W[b] - WDW[b]);
+    XN[b] = 0.5 * (XN[b] + XN[b].transpose()).eval();
+  }
+  // Iterative refinement on the true residual r_i = F_i•X − c_i (the
+  // corrected X is linear in the step: F_i•(μ W D(δ) W) = (Hδ)_i).
+  if (!phase1 && dN.allFinite()) {
+    Eigen::VectorXd r(m);
+    for (int i = 1; i <= m; ++i) r(i - 1) = p.InnerProduct(i, XN) - p.c(i - 1);
+    for (int pass = 0; pass < 6; ++pass) {
+      const Eigen::VectorXd delta = bar.SolveHessian(r);
+      if (!delta.allFinite()) break;
+      const Blocks C = bar.WDW(delta);
+      Blocks trial(XN.size());
+      for (size_t b = 0; b < XN.size(); ++b) {
+        trial[b] = XN[b] - mu * C[b];
+        trial[b] = 0.5 * (trial[b] + trial[b].transpose()).eval();
+      }
+      Eigen::VectorXd r2(m);
+      for (int i = 1; i <= m; ++i) r2(i - 1) = p.InnerProduct(i, trial) - p.c(i - 1);
+      if (!(r2.norm() < r.norm())) break;
+      XN = std::move(trial);
+      r = r2;
+    }
+  }
+  // PSD by eigenvalues (to a tenth of the cone tolerance): a Cholesky
+  // test fails on PSD matrices whose spread of eigenvalues nears 1/ε.
+  *corrected = dN.allFinite() && MinEigenvalue(XN) >= -0.1 * options.cone_tolerance;
+  // Late on the path: least-squares projection onto F_i•X = c_i, kept
+  // when X stays PSD to well within the cone tolerance.
+  if (!phase1 && dN.allFinite() && mu * bar.degree() <= 1e-4 * (1.0 + std::abs(p.c.dot(y)))) {
+    if (!proj) proj = std::make_unique<internal::DualProjection>(p);
+    Blocks XP = XN;
+    if (proj->Project(XP) && MinEigenvalue(XP) >= -0.1 * options.cone_tolerance) {
+      XN = std::move(XP);
+      *corrected = true;
+    }
+  }
+  if (*corrected) {
+    return XN;
+  } else {
+    for (auto& B : W) B *= mu;
+    return W;
+  }
+}
+
+// Phase I (problem p1 of PhaseOneProblem, dual estimate X of all its
+// blocks): X without the t ≥ −τ block, scaled to tr X = 1, is a certificate
+// of primal infeasibility when F_0•X > 0 and ‖(F_i•X)_i‖₂ ≤ tol · F_0•X.
+bool PhaseOneCertificate(const SdpProblem& p1, const Blocks& X, double tol, Blocks* certificate) {
+  const int m = p1.num_variables();
+  const double dobj = p1.InnerProduct(0, X);
+  if (!(dobj > 0.0)) return false;
+  const size_t nb = X.size() - 1;  // without the t ≥ −τ block
+  double trX = 0.0;
+  for (size_t b = 0; b < nb; ++b) trX += X[b].trace();
+  Eigen::VectorXd r(m - 1);
+  for (int i = 1; i < m; ++i) r(i - 1) = p1.InnerProduct(i, X);
+  if (!(trX > 0.0 && r.norm() <= tol * dobj)) return false;
+  certificate->assign(X.begin(), X.begin() + nb);
+  for (auto& B : *certificate) B /= trX;
+  return true;
+}
+
 struct Run {
   const SdpSolverOptions& opt;
   Clock::time_point start;
@@ -147,64 +225,7 @@ struct Run {
         mu *= 10.0;
         continue;
       }
-      Blocks W = bar.InverseBlocks();
-      Blocks WDW = bar.WDW(dN);
-      Blocks XN(W.size());
-      // Symmetrised: W D W is not exactly symmetric in floating point, and
-      // near the end its asymmetry is far above the cone tolerance.
-      for (size_t b = 0; b < W.size(); ++b) {
-        XN[b] = mu * (W[b] - WDW[b]);
-        XN[b] = 0.5 * (XN[b] + XN[b].transpose()).eval();
-      }
-      // Iterative refinement on the true residual r_i = F_i•X − c_i (the
-      // corrected X is linear in the step: F_i•(μ W D(δ) W) = (Hδ)_i).
-      if (!phase1 && dN.allFinite()) {
-        Eigen::VectorXd r(m);
-        for (int i = 1; i <= m; ++i) r(i - 1) = p.InnerProduct(i, XN) - p.c(i - 1);
-        for (int pass = 0; pass < 6; ++pass) {
-          const Eigen::VectorXd delta = bar.SolveHessian(r);
-          if (!delta.allFinite()) break;
-          const Blocks C = bar.WDW(delta);
-          Blocks trial(XN.size());
-          for (size_t b = 0; b < XN.size(); ++b) {
-            trial[b] = XN[b] - mu * C[b];
-            trial[b] = 0.5 * (trial[b] + trial[b].transpose()).eval();
-          }
-          Eigen::VectorXd r2(m);
-          for (int i = 1; i <= m; ++i) r2(i - 1) = p.InnerProduct(i, trial) - p.c(i - 1);
-          if (!(r2.norm() < r.norm())) break;
-          XN = std::move(trial);
-          r = r2;
-        }
-      }
-      // PSD by eigenvalues (to a tenth of the cone tolerance): a Cholesky
-      // test fails on PSD matrices whose spread of eigenvalues nears 1/ε.
-      x_corrected = dN.allFinite() && MinEigenvalue(XN) >= -0.1 * opt.cone_tolerance;
-      if (trace_ && !phase1) {
-        const Blocks Zd = bar.FBlocks();
-        double xz = 0.0;
-        for (size_t b = 0; b < Zd.size(); ++b) xz += (XN[b].array() * Zd[b].array()).sum();
-        Eigen::VectorXd rr(m);
-        for (int i = 1; i <= m; ++i) rr(i - 1) = p.InnerProduct(i, XN) - p.c(i - 1);
-        std::fprintf(stderr, "[sdp]   XN: |r| %.2e y.r %.2e XZ %.2e lmin %.2e |y| %.2e |dN| %.2e\n", rr.norm(),
-                     y.dot(rr), xz, MinEigenvalue(XN), y.norm(), dN.norm());
-      }
-      // Late on the path: least-squares projection onto F_i•X = c_i, kept
-      // when X stays PSD to well within the cone tolerance.
-      if (!phase1 && dN.allFinite() && mu * bar.degree() <= 1e-4 * (1.0 + std::abs(p.c.dot(y)))) {
-        if (!proj) proj = std::make_unique<internal::DualProjection>(p);
-        Blocks XP = XN;
-        if (proj->Project(XP) && MinEigenvalue(XP) >= -0.1 * opt.cone_tolerance) {
-          XN = std::move(XP);
-          x_corrected = true;
-        }
-      }
-      if (x_corrected) {
-        X = std::move(XN);
-      } else {
-        for (auto& B : W) B *= mu;
-        X = std::move(W);
-      }
+      X = DualEstimate(p, bar, dN, y, mu, phase1, opt, proj, &x_corrected);
       // Trace bound active? In both phases it only matters when it binds or
       // its multiplier μ/s spoils dual feasibility (F_i•X = c_i − μ trF_i/s at
       // the centre; in phase I, c_i = 0 is what a certificate needs): a bound
@@ -241,17 +262,8 @@ struct Run {
       }
       if (phase1) {
         // Certificate of primal infeasibility: X ⪰ 0, F_i•X ≈ 0, F_0•X > 0.
-        if (dobj > 0.0) {
-          const size_t nb = X.size() - 1;  // without the t ≥ −τ block
-          double trX = 0.0;
-          for (size_t b = 0; b < nb; ++b) trX += X[b].trace();
-          Eigen::VectorXd r(m - 1);
-          for (int i = 1; i < m; ++i) r(i - 1) = p.InnerProduct(i, X);
-          if (trX > 0.0 && r.norm() <= opt.infeasibility_tolerance * dobj) {
-            res.primal_infeasibility_certificate.assign(X.begin(), X.begin() + nb);
-            for (auto& B : res.primal_infeasibility_certificate) B /= trX;
-            return Exit::kPrimalInfeasible;
-          }
+        if (PhaseOneCertificate(p, X, opt.infeasibility_tolerance, &res.primal_infeasibility_certificate)) {
+          return Exit::kPrimalInfeasible;
         }
       } else if (x_corrected) {
         const Blocks Z = bar.FBlocks();

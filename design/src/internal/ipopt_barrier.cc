@@ -175,41 +175,39 @@ CentringResult IpoptCentring::Centre(SdpBarrier& barrier, Eigen::VectorXd& y, do
   if (Ipopt::IsValid(stats)) r.iterations = stats->IterationCount();
   r.stopped_by_user = nlp->stopped();
   r.converged = st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level || r.stopped_by_user;
-  switch (st) {
-    case Ipopt::Solve_Succeeded:
-      r.ipopt_status_name = "Solve_Succeeded";
-      break;
-    case Ipopt::Solved_To_Acceptable_Level:
-      r.ipopt_status_name = "Solved_To_Acceptable_Level";
-      break;
-    case Ipopt::Maximum_Iterations_Exceeded:
-      r.ipopt_status_name = "Maximum_Iterations_Exceeded";
-      break;
-    case Ipopt::User_Requested_Stop:
-      r.ipopt_status_name = "User_Requested_Stop";
-      break;
-    case Ipopt::Search_Direction_Becomes_Too_Small:
-      r.ipopt_status_name = "Search_Direction_Becomes_Too_Small";
-      break;
-    case Ipopt::Restoration_Failed:
-      r.ipopt_status_name = "Restoration_Failed";
-      break;
-    case Ipopt::Error_In_Step_Computation:
-      r.ipopt_status_name = "Error_In_Step_Computation";
-      break;
-    case Ipopt::Invalid_Number_Detected:
-      r.ipopt_status_name = "Invalid_Number_Detected";
-      break;
-    case Ipopt::Diverging_Iterates:
-      r.ipopt_status_name = "Diverging_Iterates";
-      break;
-    default:
-      r.ipopt_status_name = "Ipopt status " + std::to_string(r.ipopt_status);
-      break;
-  }
+  r.ipopt_status_name = IpoptStatusName(r.ipopt_status);
   // Whatever Ipopt returned, leave the barrier at y.
   barrier.SetPoint(y);
   return r;
+}
+
+std::string IpoptStatusName(int status) {
+  switch (static_cast<Ipopt::ApplicationReturnStatus>(status)) {
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    default:
+      return "Ipopt status " + std::to_string(status);
+  }
 }
 
 }  // namespace concord::design::internal

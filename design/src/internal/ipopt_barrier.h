@@ -42,4 +42,7 @@ class IpoptCentring {
   std::unique_ptr<Impl> impl_;
 };
 
+// Ipopt's name of an ApplicationReturnStatus.
+std::string IpoptStatusName(int status);
+
 }  // namespace concord::design::internal
