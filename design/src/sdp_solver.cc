@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -501,8 +502,30 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
     }
     if (e == Exit::kPrimalInfeasible) {
       res.status = Status::kPrimalInfeasible;
-      res.message = "phase I: no y with F(y) ⪰ 0 (certificate X: tr X = 1, F_i•X ≈ 0, F_0•X = " +
-                    std::to_string(problem.InnerProduct(0, res.primal_infeasibility_certificate)) + ")";
+      // The certificate in the original problem's terms (tr X = 1): for every
+      // y, F(y)•X = Σ y_i F_i•X − F_0•X ≤ ‖y‖₂‖(F_i•X)_i‖₂ − F_0•X, so no y
+      // with ‖y‖₂ < R = F_0•X / ‖(F_i•X)_i‖₂ has F(y) ⪰ 0 (up to λ_min(X) ≈ 0).
+      // Below the rounding of F_0•X itself (ε‖F_0‖_F, ‖X‖_F ≤ tr X = 1) X
+      // proves nothing; the message says so (tests/design/chapter2_grid_test.cc
+      // counts such claims against CSDP and SDPA).
+      const Blocks& cert = res.primal_infeasibility_certificate;
+      const double f0 = problem.InnerProduct(0, cert);
+      double residual2 = 0.0, f0_norm2 = 0.0, lmin = std::numeric_limits<double>::infinity();
+      for (int i = 1; i <= m; ++i) residual2 += std::pow(problem.InnerProduct(i, cert), 2);
+      for (const SdpEntry& e : problem.F[0].entries) f0_norm2 += (e.row == e.col ? 1.0 : 2.0) * e.value * e.value;
+      lmin = MinEigenvalue(cert);
+      const double residual = std::sqrt(residual2), rounding = 2.2e-16 * std::sqrt(f0_norm2);
+      char numbers[200];
+      std::snprintf(numbers, sizeof numbers, "tr X = 1, λ_min(X) = %.3g, ‖(F_i•X)_i‖ = %.3g, F_0•X = %.3g", lmin,
+                    residual, f0);
+      char bound[80];
+      std::snprintf(bound, sizeof bound, "%.3g",
+                    residual > 0.0 ? f0 / residual : std::numeric_limits<double>::infinity());
+      res.message =
+          f0 > 100.0 * rounding
+              ? "phase I: no y with ‖y‖₂ < " + std::string(bound) + " has F(y) ⪰ 0 (certificate X: " + numbers + ")"
+              : "phase I: no strictly feasible y found, and the dual X is at the rounding level of F_0•X (" +
+                    std::string(numbers) + "): at best the LMI is on the boundary of feasibility";
       return finish();
     }
     if (e != Exit::kFeasibleFound) {

@@ -89,8 +89,10 @@ thesis_claims:
                design.selected.certificate.passed]
     note: >-
       An infeasible (2.19) has no gamma at all. The evidence is the SDP's phase I certificate (a dual matrix X
-      with tr X = 1, re-checked on the lowered SDP in tests/design/theorem_2_1_test.cc); F_0 . X is 0 to the
-      printed digits, so the LMI is at best on the boundary of feasibility. CSDP on the independent formulation
+      with tr X = 1, re-checked on the lowered SDP in tests/design/theorem_2_1_test.cc): F_0 . X = 9.1e-9 against
+      |F_i . X| = 7.6e-17, so no y of norm below about 1e8 satisfies (2.19) (the message states the bound); the LMI
+      is infeasible or at the boundary of feasibility, never strictly feasible with a usable margin. SDPA on the
+      exported file says pdINF and CSDP stops partial (tests/design/data/chapter2_grid). CSDP on the independent formulation
       (tests/design/data/theorem_2_1_reference.py 0.8 1, non-strict blocks) stops at the edge of dual
       feasibility (exit 6) near gamma = 79, far from 0.17. What is certified instead is the design.selected
       entry: the largest epsilon at which a gain is certified, its gamma, and its re-checked certificate.

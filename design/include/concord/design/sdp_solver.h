@@ -48,7 +48,10 @@
 //    (phase1_retry_trace_bound_factor). If the phase-I dual
 //    estimate X (X ⪰ 0, F_i•X ≈ 0, tr X = 1) reaches F_0•X > 0 with
 //    ‖(F_i•X)_i‖₂ ≤ infeasibility_tolerance · F_0•X, that X is returned as
-//    the proof of primal infeasibility.
+//    the proof of primal infeasibility. The message states what it proves in
+//    the original problem's terms: no y with ‖y‖₂ < F_0•X / ‖(F_i•X)_i‖₂ has
+//    F(y) ⪰ 0 — or, when F_0•X is at its own rounding level, only that no
+//    strictly feasible y was found (the LMI is at best on the boundary).
 //  * Dual infeasibility. Searched for only when phase II ends without its
 //    targets and its best point is not `optimal` (an optimal pair rules it
 //    out). When the trace bound stays active at R =
