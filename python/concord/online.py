@@ -21,6 +21,7 @@ status is in the diagnostics). Families:
 import numpy as np
 
 from . import _concord
+from ._problem import problem_source
 
 _o = _concord._online
 SingleIntegratorBarrierCertificate = _o.SingleIntegratorBarrierCertificate
@@ -120,7 +121,6 @@ class _ScenarioNetwork:
     _binding = None
 
     def __init__(self, problem, set=None):
-        from ._problem import problem_source
         source, is_path, overrides = problem_source(problem, set)
         self._n = type(self)._binding(source, is_path, overrides)
 

@@ -24,22 +24,21 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "bindings.h"
 #include "concord/online/adaptive_backstepping_controller.h"
+#include "concord/online/message_board.h"
 #include "concord/online/nussbaum_mimo_controller.h"
 #include "concord/online/rbfnn_fault_tolerant_controller.h"
-#include "concord/problems/command_line_contract.h"
 #include "concord/problems/problem.h"
 #include "concord/problems/scenario_controllers.h"
 #include "numpy_args.h"
 
 namespace concord::python {
 namespace {
-
-std::string Word(Status s) { return std::string(problems::StatusWordQp(s)); }
 
 double TimeArg(double t) {
   if (!std::isfinite(t)) throw ArgValueError("time_s must be finite, got " + std::to_string(t));
@@ -59,24 +58,10 @@ problems::Problem LoadKind(const std::string& source, bool is_path, const std::v
   return p;
 }
 
-// The in-neighbours (a_ij > 0, increasing j) of every agent, their messages
-// pointing into the columns of `messages` (re-pointed when it moves).
-struct Neighbourhoods {
-  std::vector<std::vector<online::NeighbourMessage>> lists;
-  Eigen::VectorXd pinning;
-
-  Neighbourhoods(const models::Graph& g, int n) : lists(n) {
-    const Eigen::MatrixXd& a = g.adjacency();
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j)
-        if (a(i, j) > 0.0) lists[i].push_back({j, a(i, j), nullptr});
-    pinning = g.pinning().size() == n ? g.pinning() : Eigen::VectorXd::Zero(n);
-  }
-  void PointAt(const Eigen::MatrixXd& messages) {
-    for (auto& l : lists)
-      for (auto& m : l) m.data = messages.col(m.index).data();
-  }
-};
+// b_i of every agent (zero when the graph pins nobody).
+Eigen::VectorXd Pinning(const models::Graph& g, int n) {
+  return g.pinning().size() == n ? g.pinning() : Eigen::VectorXd::Zero(n);
+}
 
 // Adaptive states s (rows × N), moved by forward Euler between step() calls.
 class EulerBetweenCalls {
@@ -120,7 +105,7 @@ py::list Columns(const std::vector<Eigen::VectorXd>& v) {
 
 py::list Words(const std::vector<Status>& s) {
   py::list l;
-  for (Status x : s) l.append(Word(x));
+  for (Status x : s) l.append(StatusWord(x));
   return l;
 }
 
@@ -130,14 +115,14 @@ class BacksteppingNetwork {
  public:
   BacksteppingNetwork(const std::string& source, bool is_path, const std::vector<std::string>& sets)
       : p_(LoadKind(source, is_path, sets, "adaptive_backstepping_event_triggered", "AdaptiveBacksteppingNetwork")),
-        n_(p_.num_agents()),
-        nb_(p_.graph, n_) {
+        n_(p_.num_agents()) {
     const std::vector<online::BacksteppingAgentSetup> agents = problems::Ch3AgentSetups(p_);
     order_ = agents.front().controller.order;
+    board_ = std::make_unique<online::MessageBoard>(p_.graph, order_);  // each agent transmits x_i
     ctl_.resize(n_);
     for (int i = 0; i < n_; ++i) {
       std::vector<online::AdaptiveBacksteppingController::Neighbour> nbs;
-      for (const auto& m : nb_.lists[i]) nbs.push_back({m.index, agents[m.index].regressor});
+      for (const auto& m : board_->neighbours(i)) nbs.push_back({m.index, agents[m.index].regressor});
       if (ctl_[i].Setup(agents[i].controller, agents[i].regressor, nbs) != Status::kSolved)
         throw ArgValueError("agent " + std::to_string(i) + ": " + ctl_[i].setup_message());
       sizes_.push_back(ctl_[i].controller_state_size());
@@ -174,7 +159,7 @@ class BacksteppingNetwork {
     Eigen::VectorXd v(n_);
     {
       py::gil_scoped_release release;
-      nb_.PointAt(x_);
+      Post();
       for (int i = 0; i < n_; ++i) {
         status_[i] = ctl_[i].Evaluate(Inputs(i, t), c_[i], c_dot_[i], &eval_[i]);
         if (status_[i] != Status::kSolved) {
@@ -192,7 +177,7 @@ class BacksteppingNetwork {
     x_ = MatrixArg(x_obj, "x", order_, n_).ref();
     {
       py::gil_scoped_release release;
-      nb_.PointAt(x_);
+      Post();
       for (int i = 0; i < n_; ++i) {
         const long before = ctl_[i].trigger().events();
         status_[i] = ctl_[i].Step(Inputs(i, t), u1_);  // Euler on c, (3.38), trigger (3.29)
@@ -243,8 +228,11 @@ class BacksteppingNetwork {
   }
 
  private:
+  void Post() {
+    for (int i = 0; i < n_; ++i) board_->message(i) = x_.col(i);
+  }
   online::AgentInputs Inputs(int i, double t) const {
-    return {.time_s = t, .state = x_.col(i).data(), .neighbours = nb_.lists[i]};  // each agent transmits x_i
+    return {.time_s = t, .state = x_.col(i).data(), .neighbours = board_->neighbours(i)};
   }
   void ReadStates(py::handle obj, const char* name, std::vector<Eigen::VectorXd>& out) const {
     if (!py::isinstance<py::sequence>(obj) || py::isinstance<py::str>(obj))
@@ -260,7 +248,7 @@ class BacksteppingNetwork {
 
   problems::Problem p_;
   int n_ = 0, order_ = 0;
-  Neighbourhoods nb_;
+  std::unique_ptr<online::MessageBoard> board_;
   std::vector<online::AdaptiveBacksteppingController> ctl_;
   std::vector<int> sizes_;
   std::vector<Eigen::VectorXd> c_, c_dot_;
@@ -278,7 +266,8 @@ class RbfnnNetwork {
   RbfnnNetwork(const std::string& source, bool is_path, const std::vector<std::string>& sets)
       : p_(LoadKind(source, is_path, sets, "rbfnn_fault_tolerant", "RbfnnFaultTolerantNetwork")),
         n_(p_.num_agents()),
-        nb_(p_.graph, n_) {
+        board_(p_.graph, online::RbfnnFaultTolerantController::kMessageSize),
+        pinning_(Pinning(p_.graph, n_)) {
     const online::RbfnnFaultTolerantControllerOptions o = problems::Ch4ControllerOptions(p_);
     order_ = o.order;
     ctl_.resize(n_);
@@ -286,8 +275,6 @@ class RbfnnNetwork {
       std::string why;
       if (ctl_[i].Setup(o, &why) != Status::kSolved) throw ArgValueError("controller: " + why);
     }
-    messages_ = Eigen::MatrixXd::Zero(online::RbfnnFaultTolerantController::kMessageSize, n_);
-    nb_.PointAt(messages_);
     omega_ = Eigen::VectorXd::Zero(n_);
     u1_ = Eigen::VectorXd::Zero(1);
     status_.assign(n_, Status::kInvalidInput);
@@ -297,7 +284,7 @@ class RbfnnNetwork {
   int num_agents() const { return n_; }
   int order() const { return order_; }
   py::array_t<double> adjacency() const { return ToNumpy(p_.graph.adjacency()); }
-  py::array_t<double> pinning() const { return ToNumpyVector(nb_.pinning); }
+  py::array_t<double> pinning() const { return ToNumpyVector(pinning_); }
   py::array_t<double> InitialEstimates() const { return ToNumpy(Initial()); }
 
   py::array_t<double> Messages(py::handle x_obj) {
@@ -373,13 +360,13 @@ class RbfnnNetwork {
   }
   // Messages first (4.6 needs the neighbours' χ, ψ), then every agent's law.
   void Run(double t, const Eigen::MatrixXd& x, double y_r, const Eigen::MatrixXd& est, Eigen::Ref<Eigen::MatrixXd> d) {
-    for (int i = 0; i < n_; ++i) ctl_[i].ComputeMessage(x.col(i).data(), messages_.col(i));
+    for (int i = 0; i < n_; ++i) ctl_[i].ComputeMessage(x.col(i).data(), board_.message(i));
     for (int i = 0; i < n_; ++i) {
       ctl_[i].SetEstimates(est(0, i), est(1, i));
       const online::AgentInputs in{.time_s = t,
                                    .state = x.col(i).data(),
-                                   .neighbours = nb_.lists[i],
-                                   .leader_weight = nb_.pinning[i],
+                                   .neighbours = board_.neighbours(i),
+                                   .leader_weight = pinning_[i],
                                    .leader = &y_r};
       status_[i] = ctl_[i].Step(in, u1_);
       omega_[i] = u1_[0];
@@ -389,9 +376,9 @@ class RbfnnNetwork {
 
   problems::Problem p_;
   int n_ = 0, order_ = 0;
-  Neighbourhoods nb_;
+  online::MessageBoard board_;
+  Eigen::VectorXd pinning_;
   std::vector<online::RbfnnFaultTolerantController> ctl_;
-  Eigen::MatrixXd messages_;
   Eigen::VectorXd omega_, u1_;
   std::vector<Status> status_;
   EulerBetweenCalls euler_;
@@ -404,7 +391,7 @@ class NussbaumNetwork {
   NussbaumNetwork(const std::string& source, bool is_path, const std::vector<std::string>& sets)
       : p_(LoadKind(source, is_path, sets, "nussbaum_mimo", "NussbaumMimoNetwork")),
         n_(p_.num_agents()),
-        nb_(p_.graph, n_) {
+        pinning_(Pinning(p_.graph, n_)) {
     const online::NussbaumMimoControllerOptions o = problems::Ch5ControllerOptions(p_);
     order_ = o.order, outputs_ = o.outputs, inputs_ = o.inputs;
     ctl_.resize(n_);
@@ -413,8 +400,7 @@ class NussbaumNetwork {
       if (ctl_[i].Setup(o, &why) != Status::kSolved) throw ArgValueError("controller: " + why);
     }
     size_ = ctl_[0].adaptive_state_size();
-    messages_ = Eigen::MatrixXd::Zero(2 * outputs_, n_);
-    nb_.PointAt(messages_);
+    board_ = std::make_unique<online::MessageBoard>(p_.graph, 2 * outputs_);
     u_ = Eigen::MatrixXd::Zero(inputs_, n_);
     ui_ = Eigen::VectorXd::Zero(inputs_);
     status_.assign(n_, Status::kInvalidInput);
@@ -427,7 +413,7 @@ class NussbaumNetwork {
   int inputs() const { return inputs_; }
   int size() const { return size_; }
   py::array_t<double> adjacency() const { return ToNumpy(p_.graph.adjacency()); }
-  py::array_t<double> pinning() const { return ToNumpyVector(nb_.pinning); }
+  py::array_t<double> pinning() const { return ToNumpyVector(pinning_); }
   py::array_t<double> InitialState() const { return ToNumpy(Initial()); }
 
   py::array_t<double> Messages(double t, py::handle x_obj) {
@@ -507,13 +493,13 @@ class NussbaumNetwork {
   }
   void Run(double t, const Eigen::MatrixXd& x, const Eigen::VectorXd& yr, const Eigen::MatrixXd& a,
            Eigen::Ref<Eigen::MatrixXd> d) {
-    for (int i = 0; i < n_; ++i) ctl_[i].ComputeMessage(t, x.col(i).data(), messages_.col(i));
+    for (int i = 0; i < n_; ++i) ctl_[i].ComputeMessage(t, x.col(i).data(), board_->message(i));
     for (int i = 0; i < n_; ++i) {
       ctl_[i].SetAdaptiveState(a.col(i));
       const online::AgentInputs in{.time_s = t,
                                    .state = x.col(i).data(),
-                                   .neighbours = nb_.lists[i],
-                                   .leader_weight = nb_.pinning[i],
+                                   .neighbours = board_->neighbours(i),
+                                   .leader_weight = pinning_[i],
                                    .leader = yr.data()};
       status_[i] = ctl_[i].Step(in, ui_);
       u_.col(i) = ui_;
@@ -523,9 +509,10 @@ class NussbaumNetwork {
 
   problems::Problem p_;
   int n_ = 0, order_ = 0, outputs_ = 0, inputs_ = 0, size_ = 0;
-  Neighbourhoods nb_;
+  Eigen::VectorXd pinning_;
+  std::unique_ptr<online::MessageBoard> board_;  // sized once the options give n
   std::vector<online::NussbaumMimoController> ctl_;
-  Eigen::MatrixXd messages_, u_;
+  Eigen::MatrixXd u_;
   Eigen::VectorXd ui_;
   std::vector<Status> status_;
   EulerBetweenCalls euler_;

@@ -28,8 +28,6 @@
 namespace concord::python {
 namespace {
 
-std::string StatusWord(Status s) { return std::string(problems::StatusWordQp(s)); }
-
 // ---- the Robotarium's barrier certificate ----------------------------------
 
 class BarrierCertificate {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "concord/models/status.h"
+#include "concord/problems/command_line_contract.h"
 #include "concord/problems/problem.h"
 
 namespace concord::python {
@@ -19,5 +21,8 @@ void BindAdaptive(pybind11::module_& m);  // bind_adaptive.cc: concord.online's 
 // A problem file (is_path) or the JSON text of a dict, with `--set` overrides
 // (bind_design.cc; the loader's InputError is a ValueError).
 problems::Problem LoadProblem(const std::string& source, bool is_path, const std::vector<std::string>& sets);
+
+// The word a controller's status has in Python (the online QPs' words of the command line's contract).
+inline std::string StatusWord(Status s) { return std::string(problems::StatusWordQp(s)); }
 
 }  // namespace concord::python
