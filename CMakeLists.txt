@@ -156,6 +156,10 @@ if(CONCORD_BUILD_TESTS)
   set_target_properties(concord_test_support PROPERTIES LINKER_LANGUAGE CXX)
   # Tests may reach private helpers as "design/src/internal/<name>.h".
   target_include_directories(concord_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR})
+  # The MMQP reader (support/mmqp_reader.cc) fills online::SparseQpProblem, a
+  # plain struct: its headers only, no link to the module.
+  target_include_directories(concord_test_support PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/online/include
+                             ${CMAKE_CURRENT_SOURCE_DIR}/models/include)
   target_link_libraries(concord_test_support PUBLIC Eigen3::Eigen GTest::gtest nlohmann_json::nlohmann_json concord_warnings)
   target_compile_definitions(concord_test_support PUBLIC
     CONCORD_DATA_DIR="${CONCORD_DATA_DIR}"

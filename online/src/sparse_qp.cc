@@ -142,19 +142,13 @@ Eigen::VectorXd CarryRowMultipliers(const Eigen::SparseMatrix<double>& a_prev, c
   return y;
 }
 
-SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWarmStart* warm) {
-  const auto t_start = Clock::now();
-  SparseQpResult res;
-  const SparseQpOptions& o = options_;
+Status CheckSparseQpProblem(const SparseQpProblem& pr, std::string* why) {
+  auto invalid = [&](const std::string& reason) {
+    if (why != nullptr) *why = reason;
+    return Status::kInvalidInput;
+  };
   const int n = static_cast<int>(pr.P.rows());
   const int m = static_cast<int>(pr.A.rows());
-  auto invalid = [&](const std::string& why) {
-    res.status = Status::kInvalidInput;
-    res.message = why;
-    res.solve_time_s = Seconds(t_start);
-    return res;
-  };
-  if (options_status_ != Status::kSolved) return invalid(options_message_);
   if (pr.P.cols() != n)
     return invalid("SparseQpProblem.P must be square, got " + std::to_string(pr.P.rows()) + "×" +
                    std::to_string(pr.P.cols()));
@@ -173,6 +167,26 @@ SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWa
     if (!std::isfinite(pr.P.valuePtr()[k])) return invalid("SparseQpProblem.P has a non-finite entry");
   for (int k = 0; k < pr.A.nonZeros(); ++k)
     if (!std::isfinite(pr.A.valuePtr()[k])) return invalid("SparseQpProblem.A has a non-finite entry");
+  return Status::kSolved;
+}
+
+SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWarmStart* warm) {
+  const auto t_start = Clock::now();
+  SparseQpResult res;
+  const SparseQpOptions& o = options_;
+  const int n = static_cast<int>(pr.P.rows());
+  const int m = static_cast<int>(pr.A.rows());
+  auto invalid = [&](const std::string& why) {
+    res.status = Status::kInvalidInput;
+    res.message = why;
+    res.solve_time_s = Seconds(t_start);
+    return res;
+  };
+  if (options_status_ != Status::kSolved) return invalid(options_message_);
+  {
+    std::string why;
+    if (CheckSparseQpProblem(pr, &why) != Status::kSolved) return invalid(why);
+  }
 
   Eigen::SparseMatrix<double> P = pr.P, A = pr.A;
   P.makeCompressed();

@@ -97,6 +97,11 @@ struct SparseQpOptions {
   [[nodiscard]] Status Validate(std::string* why = nullptr) const;
 };
 
+// kSolved, or kInvalidInput with *why naming the field and the rule: P
+// square n×n with n ≥ 1, q of size n, A with n columns, l and u of A's row
+// count with l ≤ u, l < ∞, u > −∞ and no NaN; q, r, P and A finite.
+[[nodiscard]] Status CheckSparseQpProblem(const SparseQpProblem& problem, std::string* why = nullptr);
+
 // Start point for Solve(): x (n) and the row multipliers y (m) of a previous
 // solution, e.g. the last control step.
 struct SparseQpWarmStart {
