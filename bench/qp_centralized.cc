@@ -208,6 +208,14 @@ int main(int argc, char** argv) {
           n, proj_cold_ms, proj_cold_cpu_ms, proj_cold_ip_it, proj_cold_sweeps, pm,
           bench::Percentile(proj_warm_ms, 0.99), pc, ps, proj_max_active, proj_fallbacks, proj_not_solved, proj_max_dx,
           proj_max_df, cold_ms / proj_cold_ms, wm / std::max(pm, 1e-9));
+      // Issue 23's goals (wall time, 1e-9): cold ≤ 2.5 / 50 / 500 ms and warm ≤
+      // 0.5 / 10 / 100 ms at N = 100 / 1000 / 5000.
+      const double goal_cold = n == 100 ? 2.5 : n == 1000 ? 50.0 : n == 5000 ? 500.0 : 0.0;
+      const double goal_warm = n == 100 ? 0.5 : n == 1000 ? 10.0 : n == 5000 ? 100.0 : 0.0;
+      if (goal_cold > 0.0)
+        std::printf("  goals at N = %d: cold %.1f ms against <= %.1f (%s), warm %.2f ms against <= %.1f (%s)\n", n,
+                    proj_cold_ms, goal_cold, proj_cold_ms <= goal_cold ? "met" : "NOT met", pm, goal_warm,
+                    pm <= goal_warm ? "met" : "NOT met");
     }
     std::fflush(stdout);
   }

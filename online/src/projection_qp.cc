@@ -128,8 +128,6 @@ ProjectionQpSolver::ProjectionQpSolver(ProjectionQpOptions options)
   SparseQpOptions ip = options_.fallback;
   ip.tolerance = options_.tolerance;
   fallback_ = std::make_unique<SparseQpSolver>(ip);
-  ip.tolerance = std::max(options_.tolerance, options_.crossover_tolerance);
-  identify_ = std::make_unique<SparseQpSolver>(ip);
 }
 
 ProjectionQpSolver::~ProjectionQpSolver() = default;
@@ -350,25 +348,27 @@ ProjectionQpResult ProjectionQpSolver::Solve(const SparseQpProblem& pr, const Sp
     res.solve_time_s = Seconds(t_start);
     return res;
   }
-  // 2. The interior point to crossover_tolerance finds the active set; 3.
-  // the sweeps from its multipliers make the point exact (crossover); 4. if
-  // they do not, the interior point goes on to the full tolerance from there.
+  // 2. The interior point; once its residuals are below crossover_tolerance,
+  // after each of its iterations the sweeps start from the active set its
+  // iterate indicates (the crossover to the exact point); the first that
+  // settles ends both. 3. Else one more crossover from its final point.
   res.used_interior_point = true;
-  SparseQpResult ip = identify_->Solve(pr, use_warm ? warm : nullptr);
-  res.interior_point_iterations = ip.iterations;
-  auto crossover = [&](const SparseQpResult& from) {
-    if (from.status != Status::kSolved && from.status != Status::kSolvedInaccurate) return false;
-    hold_by_indicator(from.x, from.y);
+  bool crossed = false;
+  SparseQpObserver watch;
+  watch.start_below = o.crossover_tolerance;
+  watch.stop = [&](const Eigen::VectorXd& xi, const Eigen::VectorXd& yi) {
+    hold_by_indicator(xi, yi);
     outcome = sweep_from_state(o.max_crossover_sweeps);
-    return outcome == Sweeps::kSolved;
+    crossed = outcome == Sweeps::kSolved;
+    return crossed;
   };
-  if (crossover(ip)) return solved();
-  if (o.crossover_tolerance > o.tolerance) {
-    const SparseQpWarmStart from{ip.x, ip.y};
-    const bool usable = ip.x.size() == n && ip.y.size() == m && ip.x.allFinite() && ip.y.allFinite();
-    ip = fallback_->Solve(pr, usable ? &from : (use_warm ? warm : nullptr));
-    res.interior_point_iterations += ip.iterations;
-    if (crossover(ip)) return solved();
+  const SparseQpResult ip = fallback_->Solve(pr, use_warm ? warm : nullptr, &watch);
+  res.interior_point_iterations = ip.iterations;
+  if (crossed) return solved();
+  if (ip.status == Status::kSolved || ip.status == Status::kSolvedInaccurate) {
+    hold_by_indicator(ip.x, ip.y);
+    outcome = sweep_from_state(o.max_crossover_sweeps);
+    if (outcome == Sweeps::kSolved) return solved();
   }
   const int sweeps = res.active_set_iterations, rows = res.active_rows, ip_iterations = res.interior_point_iterations;
   static_cast<SparseQpResult&>(res) = ip;

@@ -170,7 +170,8 @@ Status CheckSparseQpProblem(const SparseQpProblem& pr, std::string* why) {
   return Status::kSolved;
 }
 
-SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWarmStart* warm) {
+SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWarmStart* warm,
+                                     const SparseQpObserver* observer) {
   const auto t_start = Clock::now();
   SparseQpResult res;
   const SparseQpOptions& o = options_;
@@ -427,6 +428,7 @@ SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWa
   int it = 0;
   bool converged = false;
   int tiny_steps = 0;
+  bool stopped = false;
   for (; it <= o.max_iterations; ++it) {
     Px = P.selfadjointView<Eigen::Upper>() * x;
     AEty = AEt * y;
@@ -444,6 +446,15 @@ SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWa
     if (rel_d <= o.tolerance && rel_p <= o.tolerance && rel_gap <= o.tolerance) {
       converged = true;
       break;
+    }
+    if (observer != nullptr && observer->stop && std::max({rel_d, rel_p, rel_gap}) <= observer->start_below) {
+      Eigen::VectorXd y_rows = Eigen::VectorXd::Zero(m);
+      for (int e = 0; e < mE; ++e) y_rows[e_row[e]] += y[e];
+      for (int g = 0; g < mG; ++g) y_rows[g_row[g]] += g_sign[g] * z[g];
+      if (observer->stop(x, y_rows)) {
+        stopped = true;
+        break;
+      }
     }
     if (it == o.max_iterations) break;
     // Certificates of infeasibility in the iterates.
@@ -531,6 +542,9 @@ SparseQpResult SparseQpSolver::Solve(const SparseQpProblem& pr, const SparseQpWa
   res.factor_nonzeros = factor_->factor_nonzeros();
   if (converged) {
     res.status = Status::kSolved;
+  } else if (stopped) {
+    res.status = Status::kIterationLimit;
+    res.message = "stopped by the observer at iteration " + std::to_string(it);
   } else if (res.status != Status::kPrimalInfeasible && res.status != Status::kDualInfeasible) {
     const double loose = 1e3 * o.tolerance;
     if (rel_d <= loose && rel_p <= loose && rel_gap <= loose) {

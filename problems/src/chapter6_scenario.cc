@@ -12,9 +12,12 @@
 //  3. the deadlock-breaking rule (below) on the nominal input;
 //  4. the safe input: per-agent QPs (6.24) (online::ZbfQpController, exact
 //     2-D solver) or, with controller.qp = centralized, one sparse QP
-//     (6.19)–(6.21) over all 2N inputs (online::SparseQpSolver, CHOLMOD,
-//     warm-started from the previous step; if it does not end kSolved the
-//     per-agent inputs are applied and the step counts as a fallback step);
+//     (6.19)–(6.21) over all 2N inputs (online::ProjectionQpSolver: the exact
+//     active-set projection warm-started from the previous step's active
+//     set, with CHOLMOD on the held rows, and the interior point
+//     online::SparseQpSolver when that set must be found afresh; if it does
+//     not end kSolved the per-agent inputs are applied and the step counts as
+//     a fallback step);
 //  5. zero-order hold over [t_k, t_k + T]: the double integrators are
 //     integrated by models::Rk4Integrator in kSubsteps steps (exact for the
 //     piecewise-quadratic motion), and the barriers and clearances are
@@ -64,6 +67,7 @@
 #include "concord/models/rk4_integrator.h"
 #include "concord/online/lqr_consensus_controller.h"
 #include "concord/online/neighbour_grid.h"
+#include "concord/online/projection_qp.h"
 #include "concord/online/sparse_qp.h"
 #include "concord/online/zbf.h"
 #include "concord/online/zbf_qp_controller.h"
@@ -311,15 +315,18 @@ class Ch6Scenario final : public SampledScenario {
       // row multipliers are carried over by row pattern (sparse_qp.h).
       const bool warm = prev_sparse_.x.size() == 2 * n && prev_sparse_.y.size() == prev_A_.rows();
       if (warm) w = {prev_sparse_.x, online::CarryRowMultipliers(prev_A_, prev_sparse_.y, qp.A)};
-      online::SparseQpResult r = sparse_.Solve(qp, warm ? &w : nullptr);
+      online::ProjectionQpResult r = sparse_.Solve(qp, warm ? &w : nullptr);
       double solve_s = r.solve_time_s;
+      bool interior_point = r.used_interior_point;
       if (warm && r.status != Status::kSolved) {
         // A warm start near the boundary can stall the interior-point method:
         // retry cold before falling back (counted in centralized_cold_retries).
         r = sparse_.Solve(qp, nullptr);
         solve_s += r.solve_time_s;
         ++centralized_cold_retries_;
+        interior_point = true;
       }
+      centralized_interior_point_steps_ += interior_point;
       qp_us_.push_back(solve_s * 1e6);
       if (r.status == Status::kSolved) {
         for (int i = 0; i < n; ++i) u_[i] = r.x.segment<2>(2 * i);
@@ -399,13 +406,15 @@ class Ch6Scenario final : public SampledScenario {
     s["centralized_failures"] = centralized_failures_;
     s["centralized_failure_statuses"] = centralized_failure_status_;
     s["centralized_cold_retries"] = centralized_cold_retries_;
+    s["centralized_interior_point_steps"] = centralized_interior_point_steps_;
     s["final_tracking_error"] = final_err_;
     s["arrived"] = arrived_;
     s["goal_tolerance_m"] = cfg_.goal_tolerance;
     s["qp_time_us_mean"] = mean_us;
     s["qp_time_us_p99"] = p99;
-    s["qp_time_note"] = cfg_.centralized ? "centralized sparse solve per control step"
-                                         : "ZbfQpController::Step time (neighbour search + constraints + QPs) / N";
+    s["qp_time_note"] = cfg_.centralized
+                            ? "centralized sparse solve per control step (active set, interior point when needed)"
+                            : "ZbfQpController::Step time (neighbour search + constraints + QPs) / N";
     s["max_kkt_residual_per_agent_qp"] = max_kkt_;
     s["max_speed_observed"] = max_speed_;
     s["max_acceleration_applied"] = max_acc_;
@@ -497,7 +506,10 @@ class Ch6Scenario final : public SampledScenario {
   std::vector<double> qp_us_;
   std::map<std::string, int> centralized_failure_status_;
   int centralized_cold_retries_ = 0;
-  online::SparseQpSolver sparse_;
+  // Centralized steps whose active set the interior point had to find (the
+  // first step, and any whose warm active set did not settle).
+  int centralized_interior_point_steps_ = 0;
+  online::ProjectionQpSolver sparse_;
   online::SparseQpResult prev_sparse_;
   Eigen::SparseMatrix<double> prev_A_;
   double final_err_ = 0.0;

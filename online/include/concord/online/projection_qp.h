@@ -29,10 +29,15 @@
 // A warm start (the previous control step's multipliers, carried to the new
 // rows by CarryRowMultipliers) gives the first W; then one or two sweeps
 // usually confirm it. The method is not guaranteed to terminate on every
-// problem (it can cycle), and an empty polyhedron has no point to converge
-// to, so after max_iterations sweeps — or when the normal matrix cannot be
-// factorised or the final point fails the KKT test — the problem goes to the
-// interior-point solver (sparse_qp.h), warm-started from the last sweep; its
+// problem (from far away it can cycle or drift to ever more held rows), and
+// an empty polyhedron has no point to converge to, so a cold start, or a
+// warm one that does not settle within max_iterations sweeps (or drifts:
+// see projection_qp.cc), goes to the interior-point solver (sparse_qp.h),
+// warm-started from the caller's start. Once its residuals are below
+// crossover_tolerance, after each of its iterations the sweeps restart from
+// the active set its iterate indicates (Tapia's indicator: multiplier
+// against slack); the first crossover that settles ends both with the exact
+// point. If none does, the interior point's own answer is returned — its
 // status (e.g. kPrimalInfeasible) is then the answer.
 //
 // Allocates (the reference and benchmark path, like SparseQpSolver).
@@ -60,14 +65,13 @@ struct ProjectionQpOptions {
   // Sweeps of the active-set method from a warm start before the
   // interior-point solver takes over (a cold start goes to it directly).
   int max_iterations = 10;
-  // The interior point first runs to this tolerance (looser than
-  // `tolerance`: it only has to find the active set), then the sweeps make
-  // the point exact; if they do not, it goes on to `tolerance`.
+  // Crossovers are tried once the interior point's largest relative
+  // residual (the three of SparseQpOptions::tolerance) is ≤ this.
   double crossover_tolerance = 1e-3;
-  // Sweeps from the interior point's multipliers (the crossover to the exact point).
-  int max_crossover_sweeps = 5;
-  // A start (warm or the interior point's) holds row r at a bound when
-  // |y_r| > start_multiplier_threshold·(1 + ‖y‖∞) with the bound's sign.
+  // Sweeps per crossover attempt.
+  int max_crossover_sweeps = 3;
+  // A warm start holds row r at a bound when
+  // |y_r| > start_multiplier_threshold·(1 + ‖y‖∞), with the bound its sign gives.
   double start_multiplier_threshold = 1e-7;
   // Diagonal shift of the normal matrix, relative to (1 + its largest
   // diagonal entry); removed by refinement (≤ max_refinement_steps, until the
@@ -118,8 +122,7 @@ class ProjectionQpSolver {
   Status options_status_ = Status::kSolved;
   std::string options_message_;
   std::unique_ptr<internal::CholmodFactor> factor_;
-  std::unique_ptr<SparseQpSolver> identify_;  // interior point at crossover_tolerance
-  std::unique_ptr<SparseQpSolver> fallback_;  // interior point at tolerance
+  std::unique_ptr<SparseQpSolver> fallback_;  // the interior point (at `tolerance`)
 };
 
 }  // namespace concord::online

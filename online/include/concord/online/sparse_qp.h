@@ -22,6 +22,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -118,6 +119,18 @@ struct SparseQpWarmStart {
 Eigen::VectorXd CarryRowMultipliers(const Eigen::SparseMatrix<double>& a_prev, const Eigen::VectorXd& y_prev,
                                     const Eigen::SparseMatrix<double>& a_new);
 
+// Watches the iterates of SparseQpSolver::Solve(): once the largest of the
+// three relative residuals of SparseQpOptions::tolerance is ≤ start_below,
+// `stop` is called after each iteration's residuals with the iterate in the
+// problem's terms (x, and y as in SparseQpResult); returning true ends the
+// solve there (status kIterationLimit, message "stopped by the observer").
+// For a caller that can finish the job from an approximate point, e.g. the
+// crossover of projection_qp.h.
+struct SparseQpObserver {
+  double start_below = 0.0;
+  std::function<bool(const Eigen::VectorXd& x, const Eigen::VectorXd& y)> stop;
+};
+
 struct SparseQpResult {
   Status status = Status::kNumericalFailure;
   Eigen::VectorXd x;  // n
@@ -150,7 +163,8 @@ class SparseQpSolver {
   // Solves the problem; invalid data (sizes, l > u, non-finite P, q, A) or
   // options give kInvalidInput with the reason in `message`. Reuses the previous symbolic
   // analysis when the patterns of P and A and the bound classes are unchanged.
-  SparseQpResult Solve(const SparseQpProblem& problem, const SparseQpWarmStart* warm = nullptr);
+  SparseQpResult Solve(const SparseQpProblem& problem, const SparseQpWarmStart* warm = nullptr,
+                       const SparseQpObserver* observer = nullptr);
 
   const SparseQpOptions& options() const { return options_; }
 
