@@ -25,6 +25,7 @@
 #include "concord/online/zbf_qp_controller.h"
 #include "support/checkers.h"
 #include "support/mmqp_reader.h"
+#include "support/stacked_qp2d.h"
 
 namespace concord::online {
 namespace {
@@ -135,45 +136,11 @@ TEST(ProjectionQp, CommittedZbfScenesMatchCvxopt) {
 // N independent 2-D QPs (D = I, half-planes and a box per agent) stacked:
 // the exact dense solver's answers, to rounding.
 TEST(ProjectionQp, StackedSeparableQpsMatchDenseSolver) {
-  std::mt19937_64 rng(17);
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
   const int N = 60;
-  SparseQpProblem p;
-  p.P.resize(2 * N, 2 * N);
-  p.P.setIdentity();
-  p.q.resize(2 * N);
-  std::vector<Eigen::Triplet<double>> ta;
-  std::vector<double> l, u;
-  std::vector<Eigen::Vector2d> dense;
-  int row = 0;
-  for (int i = 0; i < N; ++i) {
-    const Eigen::Vector2d un(4 * u01(rng) - 2, 4 * u01(rng) - 2), box(1.0, 1.5);
-    std::vector<Eigen::Vector2d> a;
-    std::vector<double> bb;
-    for (int k = 0; k < 8; ++k) {
-      const double ang = 2 * M_PI * u01(rng);
-      a.emplace_back((0.5 + u01(rng)) * std::cos(ang), (0.5 + u01(rng)) * std::sin(ang));
-      bb.push_back(1.2 * u01(rng));
-      ta.emplace_back(row, 2 * i, a.back().x());
-      ta.emplace_back(row, 2 * i + 1, a.back().y());
-      l.push_back(-kInf);
-      u.push_back(bb.back());
-      ++row;
-    }
-    for (int c = 0; c < 2; ++c) {
-      ta.emplace_back(row++, 2 * i + c, 1.0);
-      l.push_back(-box[c]);
-      u.push_back(box[c]);
-    }
-    p.q.segment<2>(2 * i) = -un;
-    const DenseQp2dResult r = SolveDenseQp2d(un, a, bb, box);
-    ASSERT_EQ(r.status, Status::kSolved);
-    dense.push_back(r.u);
-  }
-  p.A.resize(row, 2 * N);
-  p.A.setFromTriplets(ta.begin(), ta.end());
-  p.l = Eigen::Map<Eigen::VectorXd>(l.data(), row);
-  p.u = Eigen::Map<Eigen::VectorXd>(u.data(), row);
+  const testing::StackedQp2d stacked = testing::MakeStackedQp2d(17, N, 8, true);
+  ASSERT_TRUE(stacked.dense_solved);
+  const SparseQpProblem& p = stacked.qp;
+  const std::vector<Eigen::Vector2d>& dense = stacked.dense;
   ProjectionQpSolver solver;
   const ProjectionQpResult r = solver.Solve(p);
   ASSERT_EQ(r.status, Status::kSolved) << r.message;
