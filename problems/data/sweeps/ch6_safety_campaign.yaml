@@ -11,21 +11,15 @@
 #
 # CHOICE: a horizon of 15 s — 87 % of the robots are within the goal
 # tolerance (0.1 m) by then — and the cost: the cases' run times add up to
-# 9010 s on the 2-core machine that made the table (with other jobs beside
-# it), nearly all of it the centralized scenes of a few hundred robots (the
-# largest, N = 421, took 204 s).
+# 448 s on the 2-core machine that made the table (with other jobs beside
+# it): 124 s distributed, 325 s centralized (the largest, N = 497, 4.8 s).
+# With the centralized QP on the interior point (before projection_qp.h) the
+# centralized scenes took 8834 s.
 #
 # Made the committed table (problems/data/sweeps/results/ch6_safety_campaign/)
-# on a 2-core machine. Any one command below makes the same table alone:
+# on a 2-core machine with the first command below, in one process; any one
+# of them makes the same table alone:
 #   concord sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign
-#   mpirun -np 2 concord-mpi sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign
-# It was made in three steps: two shards in one folder — split round-robin
-# then, which gave shard 2 every centralized scene (ids alternate with the
-# QP mode; shards are now split pseudo-randomly for that reason) — shard 2
-# stopped with SIGINT after 20 cases, and the rest resumed on MPI, whose
-# dynamic hand-out spread the remaining centralized scenes over both ranks:
-#   concord sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign --shard 1/2 &
-#   concord sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign --shard 2/2
 #   mpirun -np 2 concord-mpi sweep problems/data/sweeps/ch6_safety_campaign.yaml --out campaign
 name: ch6_safety_campaign
 description: 1000 random Chapter 6 scenes, N from 10 to 500, both QP modes
