@@ -20,20 +20,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // raises the objective, so the bound is reached only on contrived data).
 constexpr int kMaxWorking = 24;
 
-// Outward normal of box side `side` (0:+x, 1:−x, 2:+y, 3:−y).
-Eigen::Vector2d BoxNormal(int side) {
-  switch (side) {
-    case 0:
-      return {1.0, 0.0};
-    case 1:
-      return {-1.0, 0.0};
-    case 2:
-      return {0.0, 1.0};
-    default:
-      return {0.0, -1.0};
-  }
-}
-
 // The bounds lo ≤ u ≤ hi (componentwise, lo ≤ hi). Every function below is
 // a template over the two kinds, so the symmetric box |u_c| ≤ box_c (the
 // common case) costs what it did before general bounds existed; both give
@@ -387,11 +373,6 @@ Outcome Project(const Eigen::Vector2d& u_nom, const R& rows, const B& box, doubl
   }
 }
 
-template <class R>
-Eigen::Vector2d Normal(const R& rows, int id) {
-  return id >= 0 ? rows.n(id) : BoxNormal(-1 - id);
-}
-
 // Multipliers λ1, λ2 of g = λ1 n1 + λ2 n2; false when n1 ∥ n2 (|det| ≤ 1e-300).
 inline bool TwoMultipliers(const Eigen::Vector2d& g, const Eigen::Vector2d& n1, const Eigen::Vector2d& n2, double& l1,
                            double& l2) {
@@ -402,9 +383,87 @@ inline bool TwoMultipliers(const Eigen::Vector2d& g, const Eigen::Vector2d& n1, 
   return true;
 }
 
-// Multipliers of the active constraints and the KKT residual of `p` for the
-// problem with the half-planes shifted by `shift`·‖a_k‖; `max_shifted` is
-// max_k (a_kᵀx − b_k − shift‖a_k‖) from Project().
+// Stationarity and dual feasibility of p: g = u_nom − x must be Σ λ_k n_k
+// with λ ≥ 0 over the constraints active at x. The candidates are the (at
+// most two) half-planes the method recorded and every side of the bounds x
+// lies on — a corner of the bounds has two sides, and a recorded side is
+// among them, but a half-plane through that corner may be recorded in place
+// of one of them, so the recorded pair alone can misstate an optimal point.
+// Each subset of the recorded half-planes gets its multipliers fitted (below);
+// a tight side then takes what pushes outward across it. The residual is the
+// best subset's (the recorded set first: on nearly every solve it is exact
+// and the others are not tried).
+template <class B, class R>
+double StationarityResidual(const Eigen::Vector2d& u_nom, const R& rows, const B& box, const Point& p) {
+  const Eigen::Vector2d g = u_nom - p.x;
+  Eigen::Vector2d n[2];
+  int nr = 0;
+  // tight[c]: +1 on the upper side of coordinate c, −1 on the lower, 2 on both (lo = hi), 0 free.
+  int tight[2] = {0, 0};
+  for (int c = 0; c < 2; ++c) {
+    const double scale = 1e-12 * (1.0 + box.Scale(c));
+    const bool up = p.x[c] >= box.hi(c) - scale, down = p.x[c] <= box.lo(c) + scale;
+    tight[c] = up && down ? 2 : up ? 1 : down ? -1 : 0;
+  }
+  for (int k = 0; k < p.num_active; ++k) {
+    const int id = p.active[k];
+    if (id >= 0) {
+      n[nr++] = rows.n(id);
+    } else if (id != DenseQp2dResult::kNone) {
+      const int side = -1 - id, c = side / 2;  // 0:+x, 1:−x, 2:+y, 3:−y
+      const int sign = side % 2 == 0 ? 1 : -1;
+      if (tight[c] == 0) tight[c] = sign;  // recorded on the line's clipped end: within rounding of it
+    }
+  }
+  // Residual of multipliers `lambda` on the half-planes in `mask`: what is
+  // left of g on a free coordinate, or pushes inward across a tight side, and
+  // the negative multipliers (weighted by ‖a_k‖).
+  auto residual = [&](int mask, const double* lambda) {
+    Eigen::Vector2d r = g;
+    double dual = 0.0;
+    for (int k = 0; k < nr; ++k) {
+      if ((mask & (1 << k)) == 0) continue;
+      r -= lambda[k] * n[k];
+      if (lambda[k] < 0.0) dual = std::max(dual, -lambda[k] * n[k].norm());
+    }
+    double stat = 0.0;
+    for (int c = 0; c < 2; ++c) {
+      const bool absorbed = tight[c] == 2 || (tight[c] == 1 && r[c] >= 0.0) || (tight[c] == -1 && r[c] <= 0.0);
+      if (!absorbed) stat = std::max(stat, std::abs(r[c]));
+    }
+    return std::max(stat, dual);
+  };
+  // The best multipliers for one subset: two half-planes fitted on both
+  // coordinates; one fitted on either coordinate alone or in least squares.
+  auto best_for = [&](int mask) {
+    double lambda[2] = {0.0, 0.0};
+    if (mask == 0) return residual(mask, lambda);
+    if (mask == 3) {
+      if (!TwoMultipliers(g, n[0], n[1], lambda[0], lambda[1])) return kInf;
+      return residual(mask, lambda);
+    }
+    const int k = mask == 1 ? 0 : 1;
+    const Eigen::Vector2d& a = n[k];
+    double out = kInf;
+    lambda[k] = g.dot(a) / a.squaredNorm();
+    out = residual(mask, lambda);
+    for (int c = 0; c < 2; ++c) {
+      if (a[c] == 0.0) continue;
+      lambda[k] = g[c] / a[c];
+      out = std::min(out, residual(mask, lambda));
+    }
+    return out;
+  };
+  const int recorded = (1 << nr) - 1;
+  double best = best_for(recorded);
+  if (best <= 1e-14 * (1.0 + g.lpNorm<Eigen::Infinity>())) return best;
+  for (int mask = 0; mask < recorded; ++mask) best = std::min(best, best_for(mask));
+  return best;
+}
+
+// The KKT residual of `p` for the problem with the half-planes shifted by
+// `shift`·‖a_k‖; `max_shifted` is max_k (a_kᵀx − b_k − shift‖a_k‖) from
+// Project().
 template <class B, class R>
 void FillKkt(const Eigen::Vector2d& u_nom, const R& rows, const B& box, double shift, const Point& p,
              double max_shifted, DenseQp2dResult& r) {
@@ -412,29 +471,7 @@ void FillKkt(const Eigen::Vector2d& u_nom, const R& rows, const B& box, double s
   r.num_active = p.num_active;
   r.active[0] = p.active[0];
   r.active[1] = p.active[1];
-  const Eigen::Vector2d g = u_nom - p.x;  // must equal Σ λ_k n_k with λ ≥ 0
-  double stat = 0.0, dual = 0.0;
-  if (p.num_active == 0) {
-    stat = g.lpNorm<Eigen::Infinity>();
-  } else if (p.num_active == 1) {
-    const Eigen::Vector2d n = Normal(rows, p.active[0]);
-    const double lambda = g.dot(n) / n.squaredNorm();
-    stat = (g - lambda * n).lpNorm<Eigen::Infinity>();
-    if (lambda < 0.0) dual = -lambda * n.norm();
-  } else {
-    const Eigen::Vector2d n1 = Normal(rows, p.active[0]);
-    const Eigen::Vector2d n2 = Normal(rows, p.active[1]);
-    double l1 = 0.0, l2 = 0.0;
-    if (TwoMultipliers(g, n1, n2, l1, l2)) {
-      stat = (g - l1 * n1 - l2 * n2).lpNorm<Eigen::Infinity>();
-      if (l1 < 0.0) dual = -l1 * n1.norm();
-      if (l2 < 0.0) dual = std::max(dual, -l2 * n2.norm());
-    } else {
-      const double lambda = g.dot(n1) / n1.squaredNorm();
-      stat = (g - lambda * n1).lpNorm<Eigen::Infinity>();
-      if (lambda < 0.0) dual = -lambda * n1.norm();
-    }
-  }
+  const double stationarity = StationarityResidual(u_nom, rows, box, p);
   double box_viol = 0.0;
   for (int c = 0; c < 2; ++c) box_viol = std::max(box_viol, box.Excess(p.x, c));
   double viol = std::max(box_viol, max_shifted);
@@ -444,7 +481,7 @@ void FillKkt(const Eigen::Vector2d& u_nom, const R& rows, const B& box, double s
     for (int k = 0; k < rows.size(); ++k) viol = std::max(viol, rows.n(k).dot(p.x) - rows.b(k));
   }
   r.max_violation = viol;
-  r.kkt_residual = std::max({stat, dual, viol_shifted});
+  r.kkt_residual = std::max(stationarity, viol_shifted);
 }
 
 // The exact input check (also run when the fused check in Project() flags a

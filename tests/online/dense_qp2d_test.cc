@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -12,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "concord/online/sparse_qp.h"
 #include "support/qp2d_enumeration.h"
 
 namespace concord::online {
@@ -37,6 +39,110 @@ Instance RandomInstance(std::mt19937_64& rng, int max_rows) {
     q.b.push_back(len * (2.3 * u01(rng) - 0.7));  // offset in [−0.7, 1.6] along the unit normal
   }
   return q;
+}
+
+// Degenerate vertices: several half-planes through a corner of the box and
+// u_nom beyond it, so the optimum is the corner with more active constraints
+// than the two the method records. The KKT residual must still certify it
+// (the box sides the corner lies on take their share), as enumeration does.
+TEST(DenseQp2d, KktResidualCertifiesDegenerateCorners) {
+  std::mt19937_64 rng(20261222);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int corners = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    Instance q;
+    q.box = {0.3 + 2 * u01(rng), 0.3 + 2 * u01(rng)};
+    const double sx = u01(rng) < 0.5 ? -1.0 : 1.0;
+    const double sy = u01(rng) < 0.5 ? -1.0 : 1.0;
+    const Eigen::Vector2d corner(sx * q.box.x(), sy * q.box.y());
+    const double ux = corner.x() + sx * 2 * u01(rng);
+    const double uy = corner.y() + sy * 2 * u01(rng);
+    q.u_nom = {ux, uy};
+    const int through = 1 + static_cast<int>(3 * u01(rng));
+    for (int k = 0; k < through; ++k) {
+      const double ang = 2 * M_PI * u01(rng);
+      const double len = 0.05 + 3 * u01(rng);
+      q.a.emplace_back(len * std::cos(ang), len * std::sin(ang));
+      q.b.push_back(q.a.back().dot(corner));  // the line passes through the corner
+    }
+    const DenseQp2dResult r = SolveDenseQp2d(q.u_nom, q.a, q.b, q.box);
+    const auto ref = Enumerate(q, 0.0, 1e-11);
+    ASSERT_EQ(ref.has_value(), r.status == Status::kSolved) << "trial " << trial;
+    if (!ref) continue;
+    EXPECT_LE((r.u - *ref).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + ref->norm())) << "trial " << trial;
+    EXPECT_LE(r.kkt_residual, 1e-12 * (1.0 + q.u_nom.norm())) << "trial " << trial << " u " << r.u.transpose();
+    if ((r.u - corner).lpNorm<Eigen::Infinity>() <= 1e-12) ++corners;
+  }
+  std::printf("degenerate corners: %d optima at the corner\n", corners);
+  EXPECT_GE(corners, 500);
+}
+
+// A corner found in the shipped crowd (problems/data/ch6_crowd.yaml, agent
+// 192 near t = 2 s): its velocity barriers pin lo ≈ 0 on both coordinates,
+// six pair rows pass within 1e-13 of that corner, and the optimum is the
+// corner. The method recorded a pair row and one side; on those two alone
+// the multipliers come out with the wrong sign (KKT residual 30.5 before the
+// corner's other side was taken into account). The residual must certify
+// the point, and the point must be the interior-point solver's answer.
+TEST(DenseQp2d, KktResidualOfACrowdCorner) {
+  const Eigen::Vector2d u_nom(-0.26816457922696746, -0.89210366668598429),
+      lo(1.1102230246251565e-14, -2.7755575615628914e-14), hi(1, 1);
+  const std::vector<std::array<double, 3>> rows = {
+      {-0.73448260624314943, -0.35485537517960486, 3.9512557755724549},
+      {-0.55979855473228068, -1.4705795600073919, 13.651474711276231},
+      {-1.0633629384256271, 0.34837505702766691, 0.26151378336553338},
+      {-1.5191114539955057, 0.0077252866864054859, 7.8442459742804447},
+      {-0.77238578270123448, 0.42235374308250329, 0.53725815899475982},
+      {0.99319120029354424, -1.1407377126976757, 11.185166142985073},
+      {0.8086720777735944, -0.54263197010765873, 5.2379216551899157},
+      {0.4515314765623919, -1.4888464664870931, 9.2576749385732704},
+      {-0.17510384818732178, -0.52006191938820612, 0.1583823359416954},
+      {0.18225916884732318, -0.38482448485308529, 0.51691125793928017},
+      {-0.35701997658780882, -1.3251718190393462, 5.6598471515521638},
+      {-0.15355435066431766, -1.718539727225022, 3.1458717436627031},
+      {-0.2263675241529568, 0.70020658075441933, 0.42831983824300085},
+      {0.32859303000764906, 0.59690173317077644, 9.4024073258484328e-14},
+      {0.54412375456839512, 0.69797598059248411, 1.394315574663715e-13},
+      {0.66722855544927306, 0.019543566860578121, 1.9448792498244673e-15},
+      {1.0660932250935864, 0.54267122571887061, 1.294296054296967e-13},
+      {1.2158365018980386, 0.78393749283191827, 1.9762497629768075e-13},
+      {1.5784484046606404, -0.57995082095728945, 8.1212257269186967},
+      {1.6179696884279462, -0.22130166449121891, 5.6106987720728627},
+      {1.5933496589452156, 0.30303201010710934, 1.3165284061083721e-13},
+  };
+  std::vector<Eigen::Vector2d> a;
+  std::vector<double> b;
+  for (const auto& r : rows) a.emplace_back(r[0], r[1]), b.push_back(r[2]);
+  const DenseQp2dResult r = SolveDenseQp2d(u_nom, a, b, lo, hi, DenseQp2dOptions{});
+  ASSERT_EQ(r.status, Status::kSolved);
+  EXPECT_LE(r.kkt_residual, 1e-12);
+  EXPECT_LE((r.u - lo).lpNorm<Eigen::Infinity>(), 1e-12);
+  // The same QP by the interior-point solver (rows and bounds as rows of A).
+  SparseQpProblem p;
+  p.P.resize(2, 2);
+  p.P.setIdentity();
+  p.q = -u_nom;
+  const int m = static_cast<int>(rows.size());
+  std::vector<Eigen::Triplet<double>> t;
+  p.l.resize(m + 2);
+  p.u.resize(m + 2);
+  for (int k = 0; k < m; ++k) {
+    t.emplace_back(k, 0, a[k].x());
+    t.emplace_back(k, 1, a[k].y());
+    p.l[k] = -std::numeric_limits<double>::infinity();
+    p.u[k] = b[k];
+  }
+  for (int c = 0; c < 2; ++c) t.emplace_back(m + c, c, 1.0), p.l[m + c] = lo[c], p.u[m + c] = hi[c];
+  p.A.resize(m + 2, 2);
+  p.A.setFromTriplets(t.begin(), t.end());
+  SparseQpOptions tight;
+  tight.tolerance = 1e-11;
+  SparseQpSolver ipm(tight);
+  const SparseQpResult ref = ipm.Solve(p);
+  ASSERT_EQ(ref.status, Status::kSolved) << ref.Summary();
+  EXPECT_LE((ref.x - r.u).lpNorm<Eigen::Infinity>(), 1e-6);
+  // ref.objective = ½‖x‖² − û·x = ½‖x − û‖² − ½‖û‖².
+  EXPECT_LE(std::abs(0.5 * (r.u - u_nom).squaredNorm() - (ref.objective + 0.5 * u_nom.squaredNorm())), 1e-9);
 }
 
 TEST(DenseQp2d, MatchesEnumerationOnRandomQps) {
