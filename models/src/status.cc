@@ -10,6 +10,8 @@ std::string_view StatusName(Status s) {
       return "kSolvedInaccurate";
     case Status::kPrimalInfeasible:
       return "kPrimalInfeasible";
+    case Status::kIllPosed:
+      return "kIllPosed";
     case Status::kDualInfeasible:
       return "kDualInfeasible";
     case Status::kNoStabilizingSolution:

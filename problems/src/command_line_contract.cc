@@ -10,6 +10,8 @@ std::string_view StatusWordSdp(Status s) {
       return "inaccurate";
     case Status::kPrimalInfeasible:
       return "primal_infeasible";
+    case Status::kIllPosed:
+      return "ill_posed";
     case Status::kDualInfeasible:
       return "dual_infeasible";
     case Status::kNoStabilizingSolution:
@@ -35,6 +37,7 @@ std::string_view StatusWordRiccati(Status s) {
     case Status::kIterationLimit:
       return "iteration_limit";
     case Status::kPrimalInfeasible:
+    case Status::kIllPosed:
     case Status::kDualInfeasible:
     case Status::kNumericalFailure:
       return "numerical_failure";
@@ -52,6 +55,8 @@ std::string_view StatusWordQp(Status s) {
       return "inaccurate";
     case Status::kPrimalInfeasible:
       return "infeasible";
+    case Status::kIllPosed:
+      return "numerical_failure";
     case Status::kDualInfeasible:
       return "dual_infeasible";
     case Status::kNoStabilizingSolution:
@@ -74,6 +79,8 @@ std::string_view StatusWordDesign(Status s) {
       return "inaccurate";
     case Status::kPrimalInfeasible:
       return "infeasible";
+    case Status::kIllPosed:
+      return "ill_posed";
     case Status::kDualInfeasible:
       return "unbounded";
     case Status::kIterationLimit:
@@ -91,6 +98,7 @@ int ExitCodeFor(Status s) {
   switch (s) {
     case Status::kSolved:
     case Status::kPrimalInfeasible:
+    case Status::kIllPosed:
     case Status::kDualInfeasible:
     case Status::kNoStabilizingSolution:
       return 0;

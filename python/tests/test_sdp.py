@@ -54,7 +54,7 @@ def test_file_identical_to_the_command_line(name):
     r = concord.sdp.solve(path)
     d = r.to_dict()
     assert d["status"] == ref["status"]
-    assert (code == 0) == (d["status"] in ("optimal", "primal_infeasible", "dual_infeasible"))
+    assert (code == 0) == (d["status"] in ("optimal", "primal_infeasible", "ill_posed", "dual_infeasible"))
     # Identical numbers: the CLI prints each double so that it reads back exactly.
     assert d["x"].tolist() == ref["x"]
     assert d["objective"] == ref["objective"]

@@ -21,6 +21,7 @@ TEST(CommandLineContract, WordsPerCommand) {
       {Status::kSolved, "optimal", "solved", "feasible", 0},
       {Status::kSolvedInaccurate, "inaccurate", "inaccurate", "inaccurate", 1},
       {Status::kPrimalInfeasible, "primal_infeasible", "numerical_failure", "infeasible", 0},
+      {Status::kIllPosed, "ill_posed", "numerical_failure", "ill_posed", 0},
       {Status::kDualInfeasible, "dual_infeasible", "numerical_failure", "unbounded", 0},
       {Status::kNoStabilizingSolution, "numerical_failure", "no_stabilizing_solution", "numerical_failure", 0},
       {Status::kIterationLimit, "iteration_limit", "iteration_limit", "iteration_limit", 1},

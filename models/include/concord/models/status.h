@@ -13,6 +13,8 @@ enum class Status {
   kSolved,                 // a definite answer to the requested accuracy
   kSolvedInaccurate,       // an answer, but not to the requested accuracy
   kPrimalInfeasible,       // proof (certificate) that no feasible point exists
+  kIllPosed,               // SDP phase I: on the boundary of feasibility at the solver's precision — neither a
+                           // strictly feasible point nor a certificate of infeasibility that passes its re-check
   kDualInfeasible,         // proof that the dual has no feasible point (unbounded primal)
   kNoStabilizingSolution,  // Riccati: no stabilising solution exists
   kIterationLimit,         // stopped by an iteration or time limit

@@ -9,6 +9,7 @@
 //   kSolved                  optimal              solved                     feasible
 //   kSolvedInaccurate        inaccurate           inaccurate                 inaccurate
 //   kPrimalInfeasible        primal_infeasible    —                          infeasible
+//   kIllPosed                ill_posed            —                          ill_posed
 //   kDualInfeasible          dual_infeasible      —                          unbounded
 //   kNoStabilizingSolution   —                    no_stabilizing_solution    —
 //   kIterationLimit          iteration_limit      iteration_limit            iteration_limit
@@ -29,8 +30,10 @@ std::string_view StatusWordDesign(Status s);   // `concord design`, per conditio
 // numerical_failure, invalid_input.
 std::string_view StatusWordQp(Status s);
 
-// 0 for a definite answer (optimum, solution, or proof of infeasibility / no
-// stabilising solution), 1 for no definite answer, 2 for bad input.
+// 0 for a definite answer (optimum, solution, proof of infeasibility / no
+// stabilising solution, or ill_posed: the SDP is on the boundary of
+// feasibility at the solver's precision, which more iterations do not
+// change), 1 for no definite answer, 2 for bad input.
 int ExitCodeFor(Status s);
 
 }  // namespace concord::problems
