@@ -1,6 +1,7 @@
 #include "concord/design/sdp_solver.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -115,22 +116,114 @@ Blocks DualEstimate(const SdpProblem& p, internal::SdpBarrier& bar, const Eigen:
   }
 }
 
-// Phase I (problem p1 of PhaseOneProblem, dual estimate X of all its
-// blocks): X without the t ≥ −τ block, scaled to tr X = 1, is a certificate
-// of primal infeasibility when F_0•X > 0 and ‖(F_i•X)_i‖₂ ≤ tol · F_0•X.
-bool PhaseOneCertificate(const SdpProblem& p1, const Blocks& X, double tol, Blocks* certificate) {
-  const int m = p1.num_variables();
-  const double dobj = p1.InnerProduct(0, X);
-  if (!(dobj > 0.0)) return false;
-  const size_t nb = X.size() - 1;  // without the t ≥ −τ block
-  double trX = 0.0;
-  for (size_t b = 0; b < nb; ++b) trX += X[b].trace();
-  Eigen::VectorXd r(m - 1);
-  for (int i = 1; i < m; ++i) r(i - 1) = p1.InnerProduct(i, X);
-  if (!(trX > 0.0 && r.norm() <= tol * dobj)) return false;
-  certificate->assign(X.begin(), X.begin() + nb);
-  for (auto& B : *certificate) B /= trX;
-  return true;
+// A certificate of primal infeasibility in the original problem's terms,
+// built from a phase-I dual estimate (all blocks of the phase-I problem; the
+// t ≥ −τ block is dropped): X is projected onto the PSD cone (eigenvalues
+// clipped at 0, then, if the rebuilt matrix still has λ_min < 0 by rounding,
+// shifted by 2|λ_min| I) and scaled to tr X = 1. It passes when
+//   λ_min(X) ≥ 0,  F_0•X − ρ_0 > 0  and  ‖(F_i•X)_i‖₂ + ρ ≤ tol · (F_0•X − ρ_0),
+// where ρ = 4ε‖(|F_i|•|X|)_i‖₂ and ρ_0 = 4ε |F_0|•|X| bound the rounding of
+// the inner products (entrywise absolute values): so any other evaluation of
+// F_i•X and F_0•X on the same X (the dense re-check of
+// tests/design/chapter2_grid_test.cc) passes the unpadded rule
+// ‖(F_i•X)_i‖₂ ≤ tol · F_0•X as well. Then for every y,
+// F(y)•X = Σ y_i F_i•X − F_0•X ≤ ‖y‖₂‖(F_i•X)_i‖₂ − F_0•X < 0 whenever
+// ‖y‖₂ < F_0•X / ‖(F_i•X)_i‖₂ (≥ 1/tol), so no such y has F(y) ⪰ 0.
+struct Certificate {
+  bool computed = false;  // X had positive trace and F_0•X > 0
+  bool passes = false;
+  double ratio = std::numeric_limits<double>::infinity();      // (‖(F_i•X)_i‖ + ρ) / (F_0•X − ρ_0)
+  double residual = std::numeric_limits<double>::quiet_NaN();  // ‖(F_i•X)_i‖₂
+  double f0 = std::numeric_limits<double>::quiet_NaN();        // F_0•X
+  double rounding = std::numeric_limits<double>::quiet_NaN();  // ρ
+  double lmin = std::numeric_limits<double>::quiet_NaN();      // λ_min(X)
+  Blocks X;                                                    // tr X = 1
+};
+
+Certificate OriginalTermsCertificate(const SdpProblem& p, const Blocks& X1, double tol) {
+  Certificate c;
+  const int nb = p.num_blocks();
+  const int m = p.num_variables();
+  if (static_cast<int>(X1.size()) < nb) return c;
+  // Cheap first test: F_0•X > 0 on the unprojected estimate.
+  Blocks X(X1.begin(), X1.begin() + nb);
+  for (const auto& B : X) {
+    if (!B.allFinite()) return c;
+  }
+  if (!(p.InnerProduct(0, X) > 0.0)) return c;
+  for (int b = 0; b < nb; ++b) {
+    Eigen::MatrixXd& B = X[b];
+    if (B.size() == 0) continue;
+    if (p.block_sizes[b] < 0) {
+      const Eigen::VectorXd d = B.diagonal().cwiseMax(0.0);
+      B = d.asDiagonal();
+      continue;
+    }
+    const Eigen::MatrixXd S = 0.5 * (B + B.transpose());
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(S);
+    if (es.info() != Eigen::Success) return c;
+    const Eigen::VectorXd lam = es.eigenvalues().cwiseMax(0.0);
+    B = es.eigenvectors() * lam.asDiagonal() * es.eigenvectors().transpose();
+    B = 0.5 * (B + B.transpose()).eval();
+  }
+  auto normalise = [&X]() {
+    double tr = 0.0;
+    for (const auto& B : X) tr += B.trace();
+    if (!(tr > 0.0) || !std::isfinite(tr)) return false;
+    for (auto& B : X) B /= tr;
+    return true;
+  };
+  if (!normalise()) return c;
+  double lmin = MinEigenvalue(X);
+  if (lmin < 0.0) {
+    for (auto& B : X) B.diagonal().array() += -2.0 * lmin;
+    if (!normalise()) return c;
+    lmin = MinEigenvalue(X);
+  }
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  auto abs_inner = [&](int i) {
+    double s = 0.0;
+    for (const SdpEntry& e : p.F[i].entries) {
+      const Eigen::MatrixXd& B = X[e.block];
+      s += std::abs(e.value) *
+           (e.row == e.col ? std::abs(B(e.row, e.row)) : std::abs(B(e.row, e.col)) + std::abs(B(e.col, e.row)));
+    }
+    return s;
+  };
+  Eigen::VectorXd r(m), a(m);
+  for (int i = 1; i <= m; ++i) {
+    r(i - 1) = p.InnerProduct(i, X);
+    a(i - 1) = abs_inner(i);
+  }
+  c.f0 = p.InnerProduct(0, X);
+  c.residual = r.norm();
+  c.rounding = 4.0 * kEps * a.norm();
+  c.lmin = lmin;
+  const double f0_low = c.f0 - 4.0 * kEps * abs_inner(0);
+  if (!(c.f0 > 0.0) || !std::isfinite(c.residual)) return c;
+  c.computed = true;
+  c.ratio = f0_low > 0.0 ? (c.residual + c.rounding) / f0_low : std::numeric_limits<double>::infinity();
+  c.passes = lmin >= 0.0 && f0_low > 0.0 && c.residual + c.rounding <= tol * f0_low;
+  c.X = std::move(X);
+  return c;
+}
+
+// ‖Σ|y_i||F_i| + |F_0|‖ (entrywise absolute values, off-diagonal entries
+// counted twice): ε times this bounds the rounding in forming F(y).
+double FScale(const SdpProblem& p, const Eigen::VectorXd& y) {
+  const int m = p.num_variables();
+  Blocks E(p.num_blocks());
+  for (int b = 0; b < p.num_blocks(); ++b) {
+    const int n = std::abs(p.block_sizes[b]);
+    E[b] = Eigen::MatrixXd::Zero(n, n);
+  }
+  for (int i = 0; i <= m; ++i) {
+    const double w = i == 0 ? 1.0 : std::abs(y(i - 1));
+    for (const SdpEntry& e : p.F[i].entries) E[e.block](e.row, e.col) += w * std::abs(e.value);
+  }
+  double zscale = 0.0;
+  for (const auto& B : E) zscale += 2.0 * B.squaredNorm();
+  return std::sqrt(zscale);
 }
 
 struct Run {
@@ -148,6 +241,14 @@ struct Run {
   int since_best = 0;         // phase-II barrier updates since the best point improved
   bool trace_ = std::getenv("CONCORD_SDP_TRACE") != nullptr;
   std::unique_ptr<internal::DualProjection> proj;  // built on first use (phase II)
+  // Phase I: the original problem (the certificate is tested in its terms),
+  // the largest λ_min(F(y)) of the phase-I points (y ∈ ℝᵐ, t dropped) and
+  // the best certificate candidate (smallest ratio) seen over all runs.
+  const SdpProblem* original = nullptr;
+  double best_margin = -std::numeric_limits<double>::infinity();
+  Eigen::VectorXd best_margin_y;
+  Certificate best_certificate;
+  double f0_scale = 1.0;  // max(1, ‖F_0‖_F) of the original problem
 
   bool OutOfTime() const { return std::chrono::duration<double>(Clock::now() - start).count() > opt.time_limit_s; }
 
@@ -262,9 +363,29 @@ struct Run {
                      x_corrected ? 1 : 0, pobj, dobj, decrement, bar.trace_bound(), bar.slack_trace());
       }
       if (phase1) {
-        // Certificate of primal infeasibility: X ⪰ 0, F_i•X ≈ 0, F_0•X > 0.
-        if (PhaseOneCertificate(p, X, opt.infeasibility_tolerance, &res.primal_infeasibility_certificate)) {
+        // The point's margin in the original problem, and a certificate of
+        // primal infeasibility from X, tested in the original problem's terms.
+        const Eigen::VectorXd yo = y.head(m - 1);
+        const double margin = MinEigenvalue(original->EvaluateF(yo));
+        if (margin > best_margin) best_margin = margin, best_margin_y = yo;
+        Certificate cert = OriginalTermsCertificate(*original, X, opt.infeasibility_tolerance);
+        if (cert.passes) {
+          res.primal_infeasibility_certificate = cert.X;
+          best_certificate = std::move(cert);
           return Exit::kPrimalInfeasible;
+        }
+        if (cert.computed && cert.ratio < best_certificate.ratio) best_certificate = std::move(cert);
+        // The phase-I path is done when its gap μ·n is below target_gap ·
+        // max(|t|, phase1_boundary_tolerance · max(1, ‖F_0‖_F)): t is then the
+        // phase-I optimum (under this trace bound, which the rule above has
+        // stopped growing) to that accuracy, t > 0, and X is no certificate.
+        // Further barrier updates only push μ to underflow (at the margin
+        // 1e-8 of the Chapter 2 grid's (2.19): 800 Newton steps at μ ≈ 1e-24).
+        if (mu * bar.degree() <= opt.target_gap * std::max(std::abs(pobj), opt.phase1_boundary_tolerance * f0_scale)) {
+          char b[160];
+          std::snprintf(b, sizeof b, "phase-I path converged at t = %.10g > 0 (μ·n = %.2g)", pobj, mu * bar.degree());
+          why = b;
+          return Exit::kStalled;
         }
       } else if (x_corrected) {
         const Blocks Z = bar.FBlocks();
@@ -275,15 +396,7 @@ struct Run {
           // factor can exist for a matrix indefinite at rounding level).
           // The margin bounds the rounding in forming F(y) from the data:
           // ε·‖Σ|y_i||F_i| + |F_0|‖_F (entrywise absolute values).
-          Blocks E(Z.size());
-          for (size_t b = 0; b < Z.size(); ++b) E[b] = Eigen::MatrixXd::Zero(Z[b].rows(), Z[b].cols());
-          for (int i = 0; i <= m; ++i) {
-            const double w = i == 0 ? 1.0 : std::abs(y(i - 1));
-            for (const SdpEntry& e : p.F[i].entries) E[e.block](e.row, e.col) += w * std::abs(e.value);
-          }
-          double zscale = 0.0;
-          for (const auto& B : E) zscale += 2.0 * B.squaredNorm();
-          zscale = std::sqrt(zscale);
+          const double zscale = FScale(p, y);
           if (!(score >= best_score) && MinEigenvalue(Z) > 2.2e-16 * zscale) {
             best_score = score, best_y = y, best_X = X;
             best_optimal = d.Within(opt.optimal_tolerance, opt.cone_tolerance);
@@ -360,6 +473,7 @@ Status SdpSolverOptions::Validate(std::string* why) const {
       .Positive("trace_bound_factor", trace_bound_factor)
       .Positive("phase1_retry_trace_bound_factor", phase1_retry_trace_bound_factor)
       .Positive("infeasibility_tolerance", infeasibility_tolerance)
+      .Positive("phase1_boundary_tolerance", phase1_boundary_tolerance)
       .PositiveOrInfinity("time_limit_s", time_limit_s)
       .InRange("step_fraction", step_fraction, 0.0, false, 1.0, false)
       .InRange("max_mu_ratio", max_mu_ratio, 0.0, false, 1.0, false)
@@ -454,8 +568,18 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
           false,
           0,
           std::getenv("CONCORD_SDP_TRACE") != nullptr,
-          nullptr};
+          nullptr,
+          &problem,
+          -std::numeric_limits<double>::infinity(),
+          {},
+          {},
+          1.0};
   const int m = problem.num_variables();
+  {
+    double f0_norm2 = 0.0;
+    for (const SdpEntry& en : problem.F[0].entries) f0_norm2 += (en.row == en.col ? 1.0 : 2.0) * en.value * en.value;
+    run.f0_scale = std::max(1.0, std::sqrt(f0_norm2));
+  }
   auto finish = [&]() {
     res.solve_time_s = std::chrono::duration<double>(Clock::now() - run.start).count();
     return res;
@@ -496,42 +620,60 @@ SdpResult SolveSdpImpl(const SdpProblem& problem, const SdpSolverOptions& option
       double mu1 = z(m) / p1.total_dimension();
       e = run.Follow(p1, bar1, z, mu1, true, base1);
       res.mu = mu1;
-      if (e == Exit::kFeasibleFound || e == Exit::kPrimalInfeasible) break;
+      // A converged phase-I path (kStalled) is not retried: a smaller trace
+      // bound only raises the phase-I optimum t > 0.
+      if (e == Exit::kFeasibleFound || e == Exit::kPrimalInfeasible || e == Exit::kStalled) break;
       ++res.phase1_restarts;
       if (run.OutOfTime()) break;
     }
     if (e == Exit::kPrimalInfeasible) {
+      // The certificate passed OriginalTermsCertificate (tr X = 1, λ_min(X)
+      // ≥ 0, ‖(F_i•X)_i‖₂ + ρ ≤ tol · (F_0•X − ρ_0)): no y with ‖y‖₂ < R =
+      // F_0•X / ‖(F_i•X)_i‖₂ has F(y) ⪰ 0.
+      const Certificate& c = run.best_certificate;
       res.status = Status::kPrimalInfeasible;
-      // The certificate in the original problem's terms (tr X = 1): for every
-      // y, F(y)•X = Σ y_i F_i•X − F_0•X ≤ ‖y‖₂‖(F_i•X)_i‖₂ − F_0•X, so no y
-      // with ‖y‖₂ < R = F_0•X / ‖(F_i•X)_i‖₂ has F(y) ⪰ 0 (up to λ_min(X) ≈ 0).
-      // Below the rounding of F_0•X itself (ε‖F_0‖_F, ‖X‖_F ≤ tr X = 1) X
-      // proves nothing; the message says so (tests/design/chapter2_grid_test.cc
-      // counts such claims against CSDP and SDPA).
-      const Blocks& cert = res.primal_infeasibility_certificate;
-      const double f0 = problem.InnerProduct(0, cert);
-      double residual2 = 0.0, f0_norm2 = 0.0, lmin = std::numeric_limits<double>::infinity();
-      for (int i = 1; i <= m; ++i) residual2 += std::pow(problem.InnerProduct(i, cert), 2);
-      for (const SdpEntry& e : problem.F[0].entries) f0_norm2 += (e.row == e.col ? 1.0 : 2.0) * e.value * e.value;
-      lmin = MinEigenvalue(cert);
-      const double residual = std::sqrt(residual2), rounding = 2.2e-16 * std::sqrt(f0_norm2);
-      char numbers[200];
-      std::snprintf(numbers, sizeof numbers, "tr X = 1, λ_min(X) = %.3g, ‖(F_i•X)_i‖ = %.3g, F_0•X = %.3g", lmin,
-                    residual, f0);
-      char bound[80];
-      std::snprintf(bound, sizeof bound, "%.3g",
-                    residual > 0.0 ? f0 / residual : std::numeric_limits<double>::infinity());
-      res.message =
-          f0 > 100.0 * rounding
-              ? "phase I: no y with ‖y‖₂ < " + std::string(bound) + " has F(y) ⪰ 0 (certificate X: " + numbers + ")"
-              : "phase I: no strictly feasible y found, and the dual X is at the rounding level of F_0•X (" +
-                    std::string(numbers) + "): at best the LMI is on the boundary of feasibility";
+      char numbers[240];
+      std::snprintf(numbers, sizeof numbers,
+                    "no y with ‖y‖₂ < %.3g has F(y) ⪰ 0 (certificate X: tr X = 1, λ_min(X) = %.3g, ‖(F_i•X)_i‖ = "
+                    "%.3g (rounding %.2g), F_0•X = %.3g)",
+                    c.residual > 0.0 ? c.f0 / c.residual : std::numeric_limits<double>::infinity(), c.lmin, c.residual,
+                    c.rounding, c.f0);
+      res.message = "phase I: " + std::string(numbers);
       return finish();
     }
     if (e != Exit::kFeasibleFound) {
-      res.status = e == Exit::kIterationLimit ? Status::kIterationLimit : Status::kNumericalFailure;
-      res.message = "phase I found no strictly feasible point (" +
-                    (e == Exit::kTarget || e == Exit::kUnbounded ? std::string("stalled at t ≥ 0") : run.why) + ")";
+      // Neither a strictly feasible point nor a certificate. When phase I
+      // broke down (not a limit) with a point whose margin λ_min(F(y)) is
+      // within phase1_boundary_tolerance · max(1, ‖F_0‖_F) of 0, the LMI is
+      // on the boundary of feasibility at the solver's precision: kIllPosed,
+      // with both sides' best evidence in the message.
+      const double scale = run.f0_scale;
+      const bool limit = e == Exit::kIterationLimit;
+      const bool boundary =
+          !limit && std::isfinite(run.best_margin) && run.best_margin >= -options.phase1_boundary_tolerance * scale;
+      const std::string how = e == Exit::kTarget ? std::string("stalled at t ≥ 0") : run.why;
+      if (boundary) {
+        const Certificate& c = run.best_certificate;
+        char point[200], cert[320];
+        std::snprintf(point, sizeof point, "the best y has λ_min(F(y)) = %.3g, ‖y‖₂ = %.3g, rounding of F(y) %.2g",
+                      run.best_margin, run.best_margin_y.norm(), 2.2e-16 * FScale(problem, run.best_margin_y));
+        if (c.computed) {
+          std::snprintf(cert, sizeof cert,
+                        "the best dual X (tr X = 1, λ_min(X) = %.3g) has (‖(F_i•X)_i‖ + rounding) / F_0•X = (%.3g + "
+                        "%.2g) / %.3g = %.3g > %.3g",
+                        c.lmin, c.residual, c.rounding, c.f0, c.ratio, options.infeasibility_tolerance);
+        } else {
+          std::snprintf(cert, sizeof cert, "no dual X had F_0•X > 0");
+        }
+        res.status = Status::kIllPosed;
+        res.message =
+            "phase I: ill-posed, on the boundary of feasibility at the solver's precision — no strictly "
+            "feasible point (" +
+            std::string(point) + ") and no certificate of infeasibility (" + cert + "); phase I ended: " + how;
+        return finish();
+      }
+      res.status = limit ? Status::kIterationLimit : Status::kNumericalFailure;
+      res.message = "phase I found no strictly feasible point (" + how + ")";
       return finish();
     }
     y = z.head(m);

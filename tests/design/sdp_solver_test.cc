@@ -300,5 +300,62 @@ TEST(SdpSolver, TinyAnalyticProblem) {
   EXPECT_NEAR(r.X[0](0, 1), -1.0, 1e-6);
 }
 
+// Phase I on LMIs on the boundary of feasibility always ends with an answer,
+// never a breakdown.
+//  * weakly feasible: diag(y, 0) ⪰ 0 for every y ≥ 0, never ≻ 0, and no X
+//    certifies infeasibility (F_0 = 0): kIllPosed, with both sides' evidence
+//    in the message;
+//  * weakly infeasible: [y 1; 1 0] ⪰ 0 has no solution (det = −1) while
+//    λ_min → 0 as y → ∞. Approximate certificates exist for every tolerance
+//    (X = [a b; b c] with b² = ac gives F_1•X / F_0•X = √(a/c)/2 → 0), so
+//    phase I may prove "no y with ‖y‖₂ < 1/tol"; either answer is allowed,
+//    and a certificate must pass the re-check.
+TEST(SdpSolver, BoundaryLmisEndWithAnAnswer) {
+  SdpProblem weakly_feasible;
+  weakly_feasible.block_sizes = {-2};
+  weakly_feasible.c = Eigen::VectorXd::Ones(1);
+  weakly_feasible.F.resize(2);
+  weakly_feasible.F[1].entries.push_back({0, 0, 0, 1.0});
+  {
+    const SdpResult r = SolveSdp(weakly_feasible);
+    std::printf("[boundary] weakly feasible: %s\n", r.Summary().c_str());
+    EXPECT_EQ(r.status, Status::kIllPosed) << r.Summary();
+    EXPECT_NE(r.message.find("boundary of feasibility"), std::string::npos) << r.message;
+    EXPECT_TRUE(r.primal_infeasibility_certificate.empty());
+    EXPECT_EQ(r.y.size(), 0);
+  }
+  SdpProblem weakly_infeasible;
+  weakly_infeasible.block_sizes = {2};
+  weakly_infeasible.c = Eigen::VectorXd::Ones(1);
+  weakly_infeasible.F.resize(2);
+  weakly_infeasible.F[0].entries.push_back({0, 0, 1, -1.0});
+  weakly_infeasible.F[1].entries.push_back({0, 0, 0, 1.0});
+  {
+    const SdpResult r = SolveSdp(weakly_infeasible);
+    std::printf("[boundary] weakly infeasible: %s\n", r.Summary().c_str());
+    ASSERT_TRUE(r.status == Status::kPrimalInfeasible || r.status == Status::kIllPosed) << r.Summary();
+    if (r.status == Status::kPrimalInfeasible) {
+      ASSERT_EQ(r.primal_infeasibility_certificate.size(), 1u);
+      const Eigen::MatrixXd& X = r.primal_infeasibility_certificate[0];
+      EXPECT_NEAR(X.trace(), 1.0, 1e-12);
+      EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(X).eigenvalues()(0), 0.0);
+      const double f0x = -2.0 * X(0, 1);  // F_0 = −[0 1; 1 0]
+      EXPECT_GT(f0x, 0.0);
+      EXPECT_LE(std::abs(X(0, 0)), 1e-8 * f0x);
+    }
+  }
+  // With a strict margin the same LMI is infeasible by the margin: diag(y, 0)
+  // ⪰ 0.5 I has the certificate X = diag(0, 1).
+  SdpProblem with_margin = weakly_feasible;
+  with_margin.F[0].entries = {{0, 0, 0, 0.5}, {0, 1, 1, 0.5}};
+  const SdpResult r = SolveSdp(with_margin);
+  ASSERT_EQ(r.status, Status::kPrimalInfeasible) << r.Summary();
+  ASSERT_EQ(r.primal_infeasibility_certificate.size(), 1u);
+  const Eigen::MatrixXd& X = r.primal_infeasibility_certificate[0];
+  EXPECT_NEAR(X.trace(), 1.0, 1e-12);
+  EXPECT_LE(std::abs(X(0, 0)), 1e-8 * 0.5 * X(1, 1));
+  EXPECT_GE(X.diagonal().minCoeff(), 0.0);
+}
+
 }  // namespace
 }  // namespace concord::design

@@ -44,14 +44,33 @@
 //  * Phase I. If F(0) is not positive definite, the same loop runs on
 //    minimise t s.t. F(y) + t I ⪰ 0 from (0, t₀) and stops at the first
 //    Ipopt iterate with t < 0 (a strictly feasible y). Its trace bound grows
-//    by the same rule; a failed phase I is run once more with a small bound
-//    (phase1_retry_trace_bound_factor). If the phase-I dual
-//    estimate X (X ⪰ 0, F_i•X ≈ 0, tr X = 1) reaches F_0•X > 0 with
-//    ‖(F_i•X)_i‖₂ ≤ infeasibility_tolerance · F_0•X, that X is returned as
-//    the proof of primal infeasibility. The message states what it proves in
-//    the original problem's terms: no y with ‖y‖₂ < F_0•X / ‖(F_i•X)_i‖₂ has
-//    F(y) ⪰ 0 — or, when F_0•X is at its own rounding level, only that no
-//    strictly feasible y was found (the LMI is at best on the boundary).
+//    by the same rule; a phase I that breaks down is run once more with a
+//    small bound (phase1_retry_trace_bound_factor). It always ends with one
+//    of three answers (or a limit):
+//     - a strictly feasible y (then phase II);
+//     - kPrimalInfeasible, with a certificate tested in the original
+//       problem's terms at every barrier update: the phase-I dual estimate
+//       without its t ≥ −τ block, projected onto the PSD cone (eigenvalues
+//       clipped at 0; a rebuilt block with λ_min < 0 by rounding shifted by
+//       2|λ_min| I) and scaled to tr X = 1, passes when λ_min(X) ≥ 0 and
+//       ‖(F_i•X)_i‖₂ + ρ ≤ infeasibility_tolerance · (F_0•X − ρ_0), ρ and ρ_0
+//       bounding the rounding of the inner products (4ε Σ|F_i|•|X|). So the
+//       claim and any independent re-check of ‖(F_i•X)_i‖ ≤ tol · F_0•X on
+//       the returned X are the same rule. The message states what X proves:
+//       no y with ‖y‖₂ < F_0•X / ‖(F_i•X)_i‖₂ has F(y) ⪰ 0;
+//     - kIllPosed, when neither exists at the solver's precision: phase I
+//       ended without a limit — its path converged (μ·n ≤ target_gap ·
+//       max(|t|, phase1_boundary_tolerance · max(1, ‖F_0‖_F))) at t > 0
+//       with no passing certificate, or its centrings broke down — and its
+//       best point has λ_min(F(y)) ≥ −phase1_boundary_tolerance ·
+//       max(1, ‖F_0‖_F). The LMI is on the boundary of feasibility: feasible
+//       but not strictly, or infeasible by less than what a certificate can
+//       show in double precision (e.g. by a strict margin of 1e-8, where
+//       F_0•X ≤ 1e-8 while F_i•X rounds at ~1e-15). The message gives the
+//       best point's λ_min(F(y)) and ‖y‖₂ and the best certificate
+//       candidate's ratio against the tolerance.
+//    A phase I that breaks down far from the boundary is kNumericalFailure;
+//    one stopped by a limit, kIterationLimit.
 //  * Dual infeasibility. Searched for only when phase II ends without its
 //    targets and its best point is not `optimal` (an optimal pair rules it
 //    out). When the trace bound stays active at R =
@@ -61,7 +80,7 @@
 //  * Status (never folded): kSolved only when err1, err3, |err5|, err6 ≤
 //    optimal_tolerance and err2, err4 ≤ cone_tolerance; kSolvedInaccurate
 //    when all six ≤ inaccurate_tolerance; else kIterationLimit /
-//    kNumericalFailure as the run ended.
+//    kNumericalFailure as the run ended. Phase I's answers: above.
 
 #include <Eigen/Core>
 #include <limits>
@@ -117,6 +136,12 @@ struct SdpSolverOptions {
   double phase1_retry_trace_bound_factor = 10.0;
   // Relative residual allowed in an infeasibility certificate (see above).
   double infeasibility_tolerance = 1e-8;
+  // Phase I that ends with neither a strictly feasible point nor a
+  // certificate (its centrings broke down, not a limit) reports kIllPosed
+  // when its best point y has λ_min(F(y)) ≥ −this · max(1, ‖F_0‖_F): the LMI
+  // is on the boundary of feasibility at the solver's precision. Otherwise
+  // kNumericalFailure.
+  double phase1_boundary_tolerance = 1e-6;
 
   // kSolved, or kInvalidInput with *why naming the field, its value and the
   // rule. SolveSdp() throws std::invalid_argument with that message.
@@ -140,7 +165,9 @@ struct SdpResult {
   double solve_time_s = 0.0;
   int ipopt_status = 0;  // last Ipopt ApplicationReturnStatus (backend detail)
   std::string ipopt_status_name;
-  // kPrimalInfeasible: X ⪰ 0 with tr X = 1, F_i•X ≈ 0, F_0•X > 0.
+  // kPrimalInfeasible: X ⪰ 0 with tr X = 1, F_0•X > 0 and
+  // ‖(F_i•X)_i‖₂ ≤ infeasibility_tolerance · F_0•X (with the rounding margin
+  // above). Empty for every other status (kIllPosed included).
   std::vector<Eigen::MatrixXd> primal_infeasibility_certificate;
   // kDualInfeasible: d with Σ d_i F_i ⪰ 0 (to tolerance) and cᵀd = −1.
   Eigen::VectorXd dual_infeasibility_certificate;
