@@ -82,16 +82,19 @@ thesis_claims:
     tolerance: 0.005          # printed to two decimals
     concord: design.lmi_2_19.gamma
     premises:
-      - {path: design.lmi_2_19.status, word: feasible, refuted_by: [infeasible]}
+      - {path: design.lmi_2_19.status, word: feasible, refuted_by: [infeasible, ill_posed]}
     evidence: [design.data.epsilon, design.data.tau_max, design.data.lambdas, design.lmi_2_19.sdp.status,
                design.lmi_2_19.sdp.infeasibility_certificate, design.lmi_2_19.sdp.message,
                design.selected.condition, design.selected.epsilon, design.selected.tau_max, design.selected.gamma,
                design.selected.certificate.passed]
     note: >-
-      An infeasible (2.19) has no gamma at all. The evidence is the SDP's phase I certificate (a dual matrix X
-      with tr X = 1, re-checked on the lowered SDP in tests/design/theorem_2_1_test.cc): F_0 . X = 9.1e-9 against
-      |F_i . X| = 7.6e-17, so no y of norm below about 1e8 satisfies (2.19) (the message states the bound); the LMI
-      is infeasible or at the boundary of feasibility, never strictly feasible with a usable margin. SDPA on the
+      A (2.19) without a strictly feasible point has no gamma at all. The SDP's phase I ends ill_posed: its optimum
+      t (the least t with F(y) + t I >= 0) converges to 1.0000004e-8, the strict margin itself, so (2.19) without
+      the margin is on the boundary of feasibility (lambda_min(F(y)) -> 0 only as |y| grows to 1e9), and no y
+      meets the margin; a certificate of infeasibility would need |F_i . X| <= 1e-8 F_0 . X with F_0 . X = 1e-8,
+      below the rounding of F_i . X (about 1e-15), so none passes the re-check (the message gives both sides'
+      numbers; tests/design/data/chapter2_grid/README.md). Either word refutes the claim, whose gamma = 0.17
+      presumes a strictly feasible (2.19). SDPA on the
       exported file says pdINF and CSDP stops partial (tests/design/data/chapter2_grid). CSDP on the independent formulation
       (tests/design/data/theorem_2_1_reference.py 0.8 1, non-strict blocks) stops at the edge of dual
       feasibility (exit 6) near gamma = 79, far from 0.17. What is certified instead is the design.selected
@@ -104,7 +107,7 @@ thesis_claims:
     tolerance: 5.0e-5         # printed to four decimals
     concord: design.lmi_2_19.K
     premises:
-      - {path: design.lmi_2_19.status, word: feasible, refuted_by: [infeasible]}
+      - {path: design.lmi_2_19.status, word: feasible, refuted_by: [infeasible, ill_posed]}
     evidence: [design.lmi_2_19.sdp.status, design.analysis_search.status, design.analysis_search.message]
   - id: printed_gain_stable
     section: "2.4"

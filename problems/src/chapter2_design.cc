@@ -465,8 +465,11 @@ DesignOutcome DesignIsmc(const DesignRequest& request) {
                      {"lambdas", nonzero}};
   }
 
-  // A definite answer: (2.19) feasible or proven infeasible, and a selected design or none.
-  out.exit_code = (lmi.status == Status::kSolved || lmi.status == Status::kPrimalInfeasible) ? 0 : 1;
+  // A definite answer: (2.19) feasible, proven infeasible or on the boundary
+  // of feasibility (ill_posed), and a selected design or none.
+  out.exit_code =
+      (lmi.status == Status::kSolved || lmi.status == Status::kPrimalInfeasible || lmi.status == Status::kIllPosed) ? 0
+                                                                                                                    : 1;
 
   std::snprintf(line, sizeof line, "ismc_event_triggered design of %s (%s, eps = %g, tau_M = %g, lambdas %zu)\n",
                 p.name.c_str(), objective.c_str(), data.epsilon, data.tau_max, data.lambdas.size());

@@ -8,8 +8,9 @@
 //    K = F P̃⁻¹ and Ψ = P̃⁻¹Ψ̃P̃⁻¹ relations, γ agrees with `concord sdp` on
 //    the exported SDPA file, and the exact analysis condition at that K
 //    gives γ_a ≤ γ (the implication stated in theorem_2_1_analysis.h).
-//  * Section 2.4 at ε = 0.8, τ_M = 1 (the thesis' values): (2.19) infeasible,
-//    the solver's certificate X re-checked on the lowered SDP, no gain.
+//  * Section 2.4 at ε = 0.8, τ_M = 1 (the thesis' values): (2.19) has no
+//    strictly feasible point (ill_posed: on the boundary of feasibility at
+//    the strict margin), no gain.
 
 #include "concord/design/theorem_2_1.h"
 
@@ -131,30 +132,25 @@ TEST(Theorem21, SmallFeasibleCaseCertificateAndAgreementWithConcordSdp) {
   EXPECT_TRUE(mapped.passed) << "worst " << mapped.worst;
 }
 
-TEST(Theorem21, ThesisThresholdAndDelayAreInfeasibleWithACheckedCertificate) {
+// At the thesis' ε = 0.8, τ_M = 1, (2.19) has no strictly feasible point:
+// phase I's optimum t (least t with F(y) + t I ⪰ 0) converges to the strict
+// margin 1e-8 itself, so the LMI without the margin is on the boundary of
+// feasibility and none meets the margin. A certificate X would need
+// ‖(F_i•X)_i‖ ≤ 1e-8 F_0•X with F_0•X ≈ 1e-8 (tr X = 1), below the rounding
+// of F_i•X: the verdict is ill_posed, with both sides' evidence (until issue
+// 22 it was primal_infeasible on a certificate that failed that re-check by
+// rounding: λ_min(X) = −1.1e-18, tests/design/data/chapter2_grid/README.md).
+TEST(Theorem21, ThesisThresholdAndDelayHaveNoStrictlyFeasiblePoint) {
   const Theorem21Data d = Section24(0.8, 1.0);
   const Lmi219Result r = SolveLmi219(d);
   std::printf("eps 0.8 tau 1: %s\n", r.Summary().c_str());
-  EXPECT_EQ(r.status, Status::kPrimalInfeasible);
+  EXPECT_EQ(r.status, Status::kIllPosed) << r.sdp.message;
   EXPECT_FALSE(r.certified());
   EXPECT_EQ(r.K.size(), 0);
   EXPECT_EQ(r.Psi.size(), 0);
-  ASSERT_FALSE(r.sdp.primal_infeasibility_certificate.empty());
-  // X ⪰ 0, F_i•X ≈ 0 relative to F_0•X > 0: no y has Σ y_i F_i − F_0 ⪰ 0.
-  const SdpProblem sdp = BuildLmi219(d).Lower();
-  const auto& X = r.sdp.primal_infeasibility_certificate;
-  double min_eig = 1.0;
-  for (const auto& Xb : X) {
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Xb, Eigen::EigenvaluesOnly);
-    min_eig = std::min(min_eig, es.eigenvalues()(0));
-  }
-  const double f0x = sdp.InnerProduct(0, X);
-  double worst = 0.0;
-  for (int i = 1; i <= sdp.num_variables(); ++i) worst = std::max(worst, std::abs(sdp.InnerProduct(i, X)));
-  std::printf("certificate: min eig X %.3e, F0.X %.3e, max |Fi.X| %.3e\n", min_eig, f0x, worst);
-  EXPECT_GE(min_eig, -1e-12);
-  EXPECT_GT(f0x, 0.0);
-  EXPECT_LE(worst, 1e-6 * f0x);
+  EXPECT_TRUE(r.sdp.primal_infeasibility_certificate.empty());
+  EXPECT_EQ(r.sdp.y.size(), 0);
+  EXPECT_NE(r.sdp.message.find("boundary of feasibility"), std::string::npos) << r.sdp.message;
 }
 
 TEST(Theorem21, RejectsBadData) {

@@ -117,7 +117,9 @@ TEST_F(Chapter2Scenario, DesignJsonContractAndTheExportedSdpAgrees) {
   for (const char* key : {"lmi_2_19", "analysis_search", "epsilon_max", "tau_max_max"}) {
     ASSERT_TRUE(j.contains(key)) << key;
     const std::string st = j[key]["status"];
-    EXPECT_TRUE(st == "feasible" || st == "infeasible" || st == "inaccurate" || st == "numerical_failure") << st;
+    EXPECT_TRUE(st == "feasible" || st == "infeasible" || st == "ill_posed" || st == "inaccurate" ||
+                st == "numerical_failure")
+        << st;
     EXPECT_TRUE(j[key].contains("gamma") && j[key].contains("K")) << key;
   }
   std::printf("lmi_2_19 %s; analysis_search %s gamma %s; epsilon_max %s (%s); tau_max_max %s\n",
@@ -125,14 +127,16 @@ TEST_F(Chapter2Scenario, DesignJsonContractAndTheExportedSdpAgrees) {
               j["analysis_search"]["status"].get<std::string>().c_str(), j["analysis_search"]["gamma"].dump().c_str(),
               j["epsilon_max"]["epsilon"].dump().c_str(), j["epsilon_max"]["condition"].get<std::string>().c_str(),
               j["tau_max_max"]["tau_max"].dump().c_str());
-  // The thesis' ε = 0.8, τ_M = 1: (2.19) has no solution (docs/thesis_notes.md).
-  EXPECT_EQ(j["lmi_2_19"]["status"], "infeasible");
+  // The thesis' ε = 0.8, τ_M = 1: (2.19) has no strictly feasible point; its
+  // phase-I optimum is the strict margin itself, too small for a certificate
+  // in double precision, so the verdict is ill_posed (docs/thesis_notes.md).
+  EXPECT_EQ(j["lmi_2_19"]["status"], "ill_posed");
   EXPECT_TRUE(j["lmi_2_19"]["gamma"].is_null());
   EXPECT_TRUE(j["lmi_2_19"]["K"].is_null());
   // The exported file is that SDP: `concord sdp` reaches the same verdict on it.
   const auto sdp = testing::RunConcord("sdp --json " + (*dir_ / "lmi_2_19.dat-s").string());
   ASSERT_EQ(sdp.exit_code, 0) << sdp.err;
-  EXPECT_EQ(nlohmann::json::parse(sdp.out)["status"], "primal_infeasible");
+  EXPECT_EQ(nlohmann::json::parse(sdp.out)["status"], "ill_posed");
   // A selected design exists (at epsilon_max) and the gains file carries it.
   ASSERT_TRUE(j["selected"].is_object());
   const nlohmann::json& s = j["selected"];

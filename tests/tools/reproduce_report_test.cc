@@ -106,9 +106,10 @@ TEST(ReproduceReport, Chapter6VerdictsAgreeWithThePrintedGainAndTheRecordedPosit
   EXPECT_NE(index.find("class=\"verdict "), std::string::npos);
 }
 
-// Section 2.4: γ = 0.17 and K do not come out — (2.19) is infeasible at the
-// printed ε = 0.8, τ_M = 1 — and the printed K's largest spectral radius is
-// 1.196 at λ = 4 (computed independently in tests/problems/claim_verdict_test.cc).
+// Section 2.4: γ = 0.17 and K do not come out — (2.19) has no strictly
+// feasible point at the printed ε = 0.8, τ_M = 1 (ill_posed: its phase-I
+// optimum is the strict margin itself, tests/design/data/chapter2_grid) — and the printed K's largest spectral radius
+// is 1.196 at λ = 4 (computed independently in tests/problems/claim_verdict_test.cc).
 TEST(ReproduceReport, Chapter2ClaimsAreRefutedWithTheirEvidence) {
   const fs::path out = testing::ScratchFolder("reproduce_report", "ch2");
   const auto r =
@@ -121,8 +122,8 @@ TEST(ReproduceReport, Chapter2ClaimsAreRefutedWithTheirEvidence) {
   ASSERT_NE(gamma, nullptr);
   EXPECT_EQ((*gamma)["verdict"], "refuted");
   EXPECT_EQ((*gamma)["printed"].get<double>(), 0.17);
-  EXPECT_EQ((*gamma)["evidence"]["design.lmi_2_19.status"], "infeasible");
-  EXPECT_EQ((*gamma)["evidence"]["design.lmi_2_19.sdp.status"], "primal_infeasible");
+  EXPECT_EQ((*gamma)["evidence"]["design.lmi_2_19.status"], "ill_posed");
+  EXPECT_EQ((*gamma)["evidence"]["design.lmi_2_19.sdp.status"], "ill_posed");
   EXPECT_EQ((*gamma)["evidence"]["design.data.epsilon"].get<double>(), 0.8);
   EXPECT_EQ((*gamma)["evidence"]["design.data.tau_max"].get<double>(), 1.0);
   EXPECT_TRUE((*gamma)["evidence"]["design.selected.certificate.passed"].get<bool>());  // what is certified instead
