@@ -1,4 +1,4 @@
-// Phase I always ends with a point or a certificate (issue 22): the exported
+// Phase I always ends with an answer (issue 22): the exported
 // Chapter 2 LMIs (2.19) over the grid ε ∈ {0, 0.1, …, 0.9, 0.999999} ×
 // τ_M ∈ {0.1, 0.2, …, 1} (ε = 1 itself is outside Theorem 2.1, ε < 1: the
 // grid ends at the ε search's upper end), and the analysis LMIs of the gains
@@ -10,17 +10,22 @@
 //  * Each file is first checked to be the problem the code builds today
 //    (BuildLmi219 / BuildAnalysisLmi lowered, bit for bit after the 17-digit
 //    round trip), so the references apply to what the design solves.
+//  * On every file the verdict is an answer: optimal, inaccurate (with a
+//    strictly feasible y), primal_infeasible or ill_posed (on the boundary
+//    of feasibility at the solver's precision); never numerical_failure or
+//    iteration_limit.
+//  * Every claim is re-checked with dense linear algebra here, independent
+//    of the solver: an `optimal` must have F(y) positive definite and
+//    DIMACS errors ≤ 1e-7; an `inaccurate` F(y) positive definite; a
+//    certificate of infeasibility X must pass the rule in the original
+//    problem's terms (X ⪰ 0, tr X = 1, F_0•X > 0, ‖F_i•X‖ ≤ 1e-8 F_0•X).
 //  * Where CSDP and SDPA agree (optimal or infeasible), our verdict must be
 //    theirs, an optimum within 1e-6 (relative) of CSDP's objective.
-//    There every `optimal` of ours must have F(y) positive definite and
-//    DIMACS errors ≤ 1e-7, and every certificate of infeasibility X must pass
-//    the re-check (X ⪰ 0, tr X = 1, ‖F_i•X‖ ≤ 1e-8 F_0•X, F_0•X > 0), all with
-//    dense linear algebra here, independent of the solver.
 //  * Where the references fail or disagree (most of the grid: CSDP stuck,
-//    SDPA pdINF), nothing is asserted: the count of each of our statuses and
-//    of our claims the re-check rejects is printed (the open part of issue 22:
-//    numerical_failure in phase I, and certificates with F_0•X of the order
-//    of the strict margin 1e-8 that do not survive the dense re-check).
+//    SDPA pdINF) the count of each of our verdicts is printed; README.md
+//    beside the data explains them (ill_posed: the (2.19) files' phase-I
+//    optimum is the strict margin 1e-8 itself, below what a certificate can
+//    show in double precision).
 // CONCORD_WRITE_CHAPTER2_GRID=DIR writes the files into DIR instead.
 #include <gtest/gtest.h>
 
@@ -180,20 +185,47 @@ std::string RecheckCertificate(const SdpProblem& p, const SdpResult& r) {
 struct Tally {
   int agreed = 0;                                  // both references definite and equal: asserted
   std::map<std::string, int> undecided_by_status;  // references fail or disagree: our status word → count
-  int undecided_claims_failing_recheck = 0;        // of those, optimal/infeasible claims the re-check rejects
 };
 
-// Where CSDP and SDPA agree on `optimal` or `infeasible`, our verdict must be
-// theirs. Where they fail or disagree there is no reference verdict: any
-// definite answer of ours is re-checked all the same, and the rest is counted.
+// A returned primal point is strictly feasible: F(y) ≻ 0 by dense eigenvalues.
+std::string RecheckPoint(const SdpProblem& p, const SdpResult& r) {
+  if (r.y.size() != p.num_variables()) return " no primal point";
+  double lmin = INFINITY;
+  for (int b = 0; b < p.num_blocks(); ++b) {
+    Eigen::MatrixXd Z = -p.DenseBlock(0, b);
+    for (int i = 1; i <= p.num_variables(); ++i) Z += r.y(i - 1) * p.DenseBlock(i, b);
+    lmin = std::min(lmin, Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Z).eigenvalues()(0));
+  }
+  std::ostringstream why;
+  if (!(lmin > 0.0)) why << " λ_min(F(y)) = " << lmin;
+  return why.str();
+}
+
+// Every verdict is an answer whose claim passes the dense re-check; where
+// CSDP and SDPA agree on `optimal` or `infeasible`, it must be theirs. Where
+// they fail or disagree there is no reference verdict: ours is counted.
 void CheckAgainstReferences(const std::string& file, const SdpProblem& p, const Reference& ref, Tally& tally) {
   const SdpResult r = SolveSdp(p);
   std::printf("[chapter2 grid] %-34s csdp %-11s sdpa %-11s | %s\n", file.c_str(), ref.csdp.c_str(), ref.sdpa.c_str(),
               r.Summary().c_str());
   const bool agreed = ref.csdp == ref.sdpa && (ref.csdp == "optimal" || ref.csdp == "infeasible");
-  std::string why;
-  if (r.status == Status::kSolved) why = RecheckOptimal(p, r);
-  if (r.status == Status::kPrimalInfeasible) why = RecheckCertificate(p, r);
+  switch (r.status) {
+    case Status::kSolved:
+      EXPECT_EQ(RecheckOptimal(p, r), "") << file << ": the optimal claim fails the independent re-check";
+      break;
+    case Status::kSolvedInaccurate:
+      EXPECT_EQ(RecheckPoint(p, r), "") << file << ": the inaccurate point is not strictly feasible";
+      break;
+    case Status::kPrimalInfeasible:
+      EXPECT_EQ(RecheckCertificate(p, r), "") << file << ": the certificate fails the independent re-check";
+      break;
+    case Status::kIllPosed:
+      EXPECT_NE(r.message.find("boundary of feasibility"), std::string::npos) << file << ": " << r.message;
+      EXPECT_TRUE(r.primal_infeasibility_certificate.empty()) << file;
+      break;
+    default:
+      ADD_FAILURE() << file << ": no answer: " << r.Summary();
+  }
   if (agreed) {
     ++tally.agreed;
     if (ref.csdp == "optimal") {
@@ -202,22 +234,15 @@ void CheckAgainstReferences(const std::string& file, const SdpProblem& p, const 
     } else {
       ASSERT_EQ(r.status, Status::kPrimalInfeasible) << file << ": " << r.Summary();
     }
-    EXPECT_EQ(why, "") << file << ": the independent re-check failed";
   } else {
     ++tally.undecided_by_status[std::string(StatusName(r.status))];
-    if (!why.empty()) {
-      ++tally.undecided_claims_failing_recheck;
-      std::printf("[chapter2 grid] %s: %s claim fails the re-check:%s\n", file.c_str(),
-                  std::string(StatusName(r.status)).c_str(), why.c_str());
-    }
   }
 }
 
 void PrintTally(const Tally& t) {
   std::printf("[chapter2 grid] %d files with a reference verdict (asserted); without one:", t.agreed);
   for (const auto& [word, n] : t.undecided_by_status) std::printf(" %s %d", word.c_str(), n);
-  std::printf("; of these, %d optimal/infeasible claims fail the independent re-check\n",
-              t.undecided_claims_failing_recheck);
+  std::printf("\n");
 }
 
 bool WriteMode(std::string* dir) {
