@@ -18,7 +18,7 @@
 //
 // `concord design PROBLEM --json` prints {"lmi_2_19", "analysis_search",
 // "epsilon_max", "tau_max_max", "selected", ...}; each condition has
-// "status" ∈ feasible | infeasible | inaccurate | numerical_failure (an
+// "status" ∈ feasible | infeasible | ill_posed | inaccurate | numerical_failure (an
 // analysis search that found no certified K says "infeasible" with a message:
 // a search result, not a proof), "gamma" and "K" (null without a certificate).
 
