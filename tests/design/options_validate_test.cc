@@ -54,6 +54,8 @@ TEST(OptionsValidate, SdpSolverOptions) {
   SdpSolverOptions o;
   o.max_newton_iterations = 0;
   EXPECT_TRUE(RejectsNaming(o, "SdpSolverOptions", "max_newton_iterations"));
+  EXPECT_TRUE(DefaultsPassAndBreaking<SdpSolverOptions>([](auto& o) { o.phase1_boundary_tolerance = NAN; },
+                                                        "SdpSolverOptions", "phase1_boundary_tolerance"));
   // minimise y s.t. y ≥ 0 as a 1×1 LMI; SolveSdp throws with the message.
   SdpProblem p;
   p.block_sizes = {1};
