@@ -26,10 +26,15 @@ const bool kRegistered = [] {
   obstacle.Vector("position", 2, "centre, m").Required();
   obstacle.Number("radius", "radius, m (added to the distance)").NonNegative().Default(0.0);
   c.ListOfMaps("obstacles", obstacle, "static obstacles").Default(nlohmann::json::array());
-  c.String("qp", "per-agent QPs (6.24) or one centralized QP (6.19)–(6.21)")
+  c.String("qp",
+           "per-agent QPs (6.24) or one centralized QP (6.19)–(6.21) (solved exactly by online::ProjectionQpSolver: "
+           "the previous step's active set, CHOLMOD on its rows, the interior point when the set must be found "
+           "afresh; summary.json counts those steps in `centralized_interior_point_steps`)")
       .Choices({"distributed", "centralized"})
       .Default("distributed");
-  c.Number("sensing_radius", "neighbour radius D_N, m").Positive().DefaultDoc("the corrected (6.23), see docs/thesis_notes.md");
+  c.Number("sensing_radius", "neighbour radius D_N, m")
+      .Positive()
+      .DefaultDoc("the corrected (6.23), see docs/thesis_notes.md");
   c.Bool("allow_short_radius", "accept a sensing_radius below the corrected (6.23)").Default(false);
   c.String(
        "share_rule",
