@@ -69,11 +69,21 @@ int main(int argc, char** argv) {
   // The solvers timed, all in the same run: [0] the current one as the
   // controller calls it (rows as arrays), [1] the same on Vector2d rows, [2]
   // the solver before issue 23 (bench/dense_qp2d_working_set_reference.h),
-  // [3] the Seidel-order solver before that (bench/dense_qp2d_seidel_reference.h).
+  // [3] the Seidel-order solver before that (bench/dense_qp2d_seidel_reference.h),
+  // [4] [0] given its own final rows as the hint (DenseQp2dHint): the bound
+  // of what the controller's warm start (ZbfQpOptions::warm_start_active_set,
+  // the same agent's rows at the last step) can save; bench_zbf_distributed_step
+  // times the real warm start inside the step.
   const char* names[] = {"exact 2-D solver (working set, branch-free passes, rows as arrays)",
                          "the same, rows as Vector2d", "working set as before issue 23 (previous solver)",
-                         "Seidel, index order (the solver before that)"};
-  constexpr int kSolvers = 4;
+                         "Seidel, index order (the solver before that)",
+                         "[0] with its own final rows as the hint (the bound of what a hint can save)"};
+  constexpr int kSolvers = 5;
+  std::vector<online::DenseQp2dHint> oracle(qps.size());
+  for (std::size_t k = 0; k < qps.size(); ++k)
+    oracle[k] = online::DenseQp2dHint::From(
+        online::SolveDenseQp2d(qps[k].u_nom, online::HalfPlanes(qps[k].ax, qps[k].ay, qps[k].b),
+                               Eigen::Vector2d(1.0, 1.0), online::DenseQp2dOptions{}));
   auto solve = [&](int which, std::size_t k) {
     const Qp& q = qps[k];
     switch (which) {
@@ -83,8 +93,10 @@ int main(int argc, char** argv) {
         return online::SolveDenseQp2d(q.u_nom, q.a, q.b, box, opt);
       case 2:
         return bench::working_set_reference::SolveDenseQp2d(q.u_nom, q.a, q.b, box, opt);
-      default:
+      case 3:
         return bench::seidel_reference::SolveDenseQp2d(q.u_nom, q.a, q.b, box, opt);
+      default:
+        return online::SolveDenseQp2d(q.u_nom, online::HalfPlanes(q.ax, q.ay, q.b), box, oracle[k], opt);
     }
   };
   // Timing: `kSweeps` sweeps over all QPs in order (each QP once per sweep,

@@ -102,17 +102,20 @@ int main(int argc, char** argv) {
       const char* name;
       online::ZbfShareRule rule;
       int threads;
+      bool warm = true;  // ZbfQpOptions::warm_start_active_set
       double mean_ms = 0.0, median_ms = 0.0;
       std::vector<Eigen::Vector2d> u_all;  // every step's inputs
     };
-    Run runs[3] = {{"capacity share", online::ZbfShareRule::kCapacity, 1, 0.0, 0.0, {}},
-                   {"(6.22) share", online::ZbfShareRule::kAlphaRatio, 1, 0.0, 0.0, {}},
-                   {"capacity share", online::ZbfShareRule::kCapacity, threads, 0.0, 0.0, {}}};
+    Run runs[4] = {{"capacity share", online::ZbfShareRule::kCapacity, 1, true, 0.0, 0.0, {}},
+                   {"(6.22) share", online::ZbfShareRule::kAlphaRatio, 1, true, 0.0, 0.0, {}},
+                   {"capacity share", online::ZbfShareRule::kCapacity, threads, true, 0.0, 0.0, {}},
+                   {"capacity share, no warm start", online::ZbfShareRule::kCapacity, 1, false, 0.0, 0.0, {}}};
     for (Run& run : runs) {
       bench::Scene s = bench::MakeScene(n, 7);
       online::ZbfQpOptions options = bench::SceneOptions(n);
       options.share_rule = run.rule;
       options.threads = run.threads;
+      options.warm_start_active_set = run.warm;
       online::ZbfQpController ctrl;
       if (ctrl.Setup(n, options) != Status::kSolved) {
         std::fprintf(stderr, "%s\n", ctrl.message().c_str());
@@ -149,6 +152,14 @@ int main(int argc, char** argv) {
         "(median); inputs on %d threads %s those on 1\n",
         runs[0].mean_ms / runs[1].mean_ms, threads, runs[0].mean_ms / runs[2].mean_ms,
         runs[0].median_ms / runs[2].median_ms, threads, same ? "equal to the bit" : "DIFFER from");
+    double du = 0.0;
+    for (std::size_t k = 0; k < runs[0].u_all.size(); ++k)
+      du = std::max(du, (runs[0].u_all[k] - runs[3].u_all[k]).lpNorm<Eigen::Infinity>());
+    std::printf(
+        "  warm start of the active sets (1 thread): %.2fx against none (mean step time); largest input difference "
+        "%.2e; goals: <= 5 ms on 1 thread (%s at N = %d: %.3f ms), <= 3 ms on %d threads (%s: %.3f ms)\n",
+        runs[3].mean_ms / runs[0].mean_ms, du, runs[0].mean_ms <= 5.0 ? "met" : "NOT met", n, runs[0].mean_ms, threads,
+        runs[2].mean_ms <= 3.0 ? "met" : "NOT met", runs[2].mean_ms);
     Breakdown(n, steps);
     std::fflush(stdout);
   }

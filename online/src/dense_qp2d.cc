@@ -341,13 +341,32 @@ enum class Outcome { kOptimal, kEmpty, kInvalid };
 // `max_violation` receives max_k (a_kᵀx − b_k) of the last pass (shifted).
 // With `validate`, the first pass also detects non-finite data and zero
 // normals with b_k < 0 (Outcome::kInvalid).
+//
+// A hint (the rows an earlier, similar QP ended with, in the order they were
+// added) is tried first: each hinted row still violated at the current point
+// is added as the method would add it — it is violated at the optimum over
+// the rows added so far, so the invariant holds and the answer is the same
+// optimum — without the selection pass that would have found it. A hint that
+// leads to an empty line is dropped and the method starts again without it.
 template <class B, class R>
 Outcome Project(const Eigen::Vector2d& u_nom, const R& rows, const B& box, double shift, const DenseQp2dOptions& opt,
-                bool validate, Point& out, double& max_violation) {
+                bool validate, Point& out, double& max_violation, std::span<const int> hint = {}) {
   BoxPoint(u_nom, box, out);
   const int m = rows.size();
   int work[kMaxWorking];
   int nwork = 0;
+  for (const int k : hint) {
+    if (k < 0 || k >= m || nwork == kMaxWorking) break;
+    if (std::find(work, work + nwork, k) != work + nwork) break;
+    if (!(rows.x(k) * out.x.x() + rows.y(k) * out.x.y() - Rhs(rows, shift, k) > 0.0)) break;
+    if (!SolveOnLine(
+            u_nom, rows, box, shift, opt, k, [&](int r) { return work[r]; }, nwork, out)) {
+      BoxPoint(u_nom, box, out);
+      nwork = 0;
+      break;
+    }
+    work[nwork++] = k;
+  }
   for (bool first = true;; first = false) {
     Selection sel;
     SelectionPass(rows, shift, out.x, std::span<const int>(work, nwork), sel);
@@ -498,7 +517,7 @@ bool RowsValid(const R& rows) {
 // SolveDenseQp2d() for either kind of bounds and either row layout.
 template <class B, class R>
 DenseQp2dResult Solve(const Eigen::Vector2d& u_nom, const R& rows, bool sizes_ok, const B& box,
-                      const DenseQp2dOptions& options) noexcept {
+                      const DenseQp2dOptions& options, std::span<const int> hint = {}) noexcept {
   DenseQp2dResult r;
   const bool box_ok = box.Valid();
   auto invalid = [&]() {
@@ -513,7 +532,7 @@ DenseQp2dResult Solve(const Eigen::Vector2d& u_nom, const R& rows, bool sizes_ok
   if (!box_ok || !u_nom.allFinite() || !sizes_ok) return invalid();
   Point p;
   double max_v = 0.0;
-  Outcome out = Project(u_nom, rows, box, 0.0, options, /*validate=*/true, p, max_v);
+  Outcome out = Project(u_nom, rows, box, 0.0, options, /*validate=*/true, p, max_v, hint);
   if (out == Outcome::kInvalid) {
     if (!RowsValid(rows)) return invalid();
     // Finite data whose products overflowed: solve again without the check.
@@ -583,6 +602,27 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, const HalfPlanes& r
 DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, const HalfPlanes& rows, const Eigen::Vector2d& lower,
                                const Eigen::Vector2d& upper, const DenseQp2dOptions& options) noexcept {
   return Solve(u_nom, Soa(rows), SameSize(rows), Box{lower, upper}, options);
+}
+
+DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, const HalfPlanes& rows, const Eigen::Vector2d& box,
+                               const DenseQp2dHint& hint, const DenseQp2dOptions& options) noexcept {
+  return Solve(u_nom, Soa(rows), SameSize(rows), SymmetricBox{box}, options, hint.rows());
+}
+
+DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, const HalfPlanes& rows, const Eigen::Vector2d& lower,
+                               const Eigen::Vector2d& upper, const DenseQp2dHint& hint,
+                               const DenseQp2dOptions& options) noexcept {
+  return Solve(u_nom, Soa(rows), SameSize(rows), Box{lower, upper}, options, hint.rows());
+}
+
+DenseQp2dHint DenseQp2dHint::From(const DenseQp2dResult& r) {
+  DenseQp2dHint h;
+  if (r.status != Status::kSolved) return h;
+  // active[0] is the row whose line holds the point (added last), active[1]
+  // the row or side that clipped it (added before).
+  if (r.num_active == 2 && r.active[1] >= 0) h.row[h.count++] = r.active[1];
+  if (r.num_active >= 1 && r.active[0] >= 0) h.row[h.count++] = r.active[0];
+  return h;
 }
 
 Status DenseQp2dOptions::Validate(std::string* why) const {

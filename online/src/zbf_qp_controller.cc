@@ -109,7 +109,9 @@ Status ZbfQpController::Setup(int num_agents, const ZbfQpOptions& o) {
     part.ax.assign(capacity, 0.0);
     part.ay.assign(capacity, 0.0);
     part.b.assign(capacity, 0.0);
+    part.ids.assign(capacity, -1);
   }
+  warm_neighbours_.assign(2 * n, -1);
   rows_a_.assign(capacity, Eigen::Vector2d::Zero());
   rows_b_.assign(capacity, 0.0);
   fell_back_.assign(n, 0);
@@ -171,16 +173,31 @@ Status ZbfQpController::Step(std::span<const Eigen::Vector2d> p, std::span<const
     part.max_kkt = 0.0;
     part.infeasible = 0;
     for (int i = begin; i < end; ++i) {
-      const int rows = rows_.AgentRows(i, p, v, part.ax, part.ay, part.b, part.rows);
+      const bool warm = options_.warm_start_active_set;
+      const int rows = rows_.AgentRows(i, p, v, part.ax, part.ay, part.b, part.rows,
+                                       warm ? std::span<int>(part.ids) : std::span<int>());
       const std::size_t m = static_cast<std::size_t>(rows);
       const HalfPlanes half_planes({part.ax.data(), m}, {part.ay.data(), m}, {part.b.data(), m});
+      // The last step's rows of this agent, found again by neighbour.
+      DenseQp2dHint hint;
+      int* last = warm_neighbours_.data() + 2 * i;
+      for (int h = 0; warm && h < 2 && last[h] >= 0; ++h) {
+        const int* at = std::find(part.ids.data(), part.ids.data() + rows, last[h]);
+        if (at == part.ids.data() + rows) break;
+        hint.row[hint.count++] = static_cast<int>(at - part.ids.data());
+      }
       DenseQp2dResult r;
       if (rows_.box_only(i)) {  // the bounds are the box: its symmetric form (same bits, a little cheaper)
-        r = SolveDenseQp2d(u_nominal[i], half_planes, Eigen::Vector2d::Constant(options_.alpha[i]), options_.qp);
+        r = SolveDenseQp2d(u_nominal[i], half_planes, Eigen::Vector2d::Constant(options_.alpha[i]), hint, options_.qp);
       } else {
         Eigen::Vector2d lo, hi;
         rows_.InputBounds(i, v, lo, hi);
-        r = SolveDenseQp2d(u_nominal[i], half_planes, lo, hi, options_.qp);
+        r = SolveDenseQp2d(u_nominal[i], half_planes, lo, hi, hint, options_.qp);
+      }
+      if (warm) {
+        const DenseQp2dHint next = DenseQp2dHint::From(r);
+        last[0] = last[1] = -1;
+        for (int h = 0; h < next.count; ++h) last[h] = part.ids[next.row[h]];
       }
       u[i] = r.u;
       fell_back_[i] = r.status == Status::kSolved ? 0 : 1;

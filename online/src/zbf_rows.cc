@@ -100,8 +100,8 @@ double ZbfRows::CapacityShare(int i, int j, const ZbfPair& z, std::span<const Ei
 }
 
 int ZbfRows::AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
-                       std::span<double> ax, std::span<double> ay, std::span<double> b,
-                       ZbfRowStats& stats) const noexcept {
+                       std::span<double> ax, std::span<double> ay, std::span<double> b, ZbfRowStats& stats,
+                       std::span<int> ids) const noexcept {
   // The extremes are kept in locals (not in `stats`, which the row stores
   // could alias) and written once at the end: this is the hot loop of Step().
   int rows = 0, inside = 0;
@@ -116,14 +116,17 @@ int ZbfRows::AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<cons
     ax[rows] = -z.dp.x();  // Ā_ij = −Δp_ijᵀ (6.24)
     ay[rows] = -z.dp.y();
     b[rows] = Share(i, j, z, v) * z.b;  // b̄_ij (6.22), split by the share rule
+    if (!ids.empty()) ids[rows] = j;
     ++rows;
     note(z, safety_distance_m_);
   });
   const int pairs = rows;
+
   ForEachObstacle(i, p, v, [&](const ZbfPair& z, double offset) {
     ax[rows] = -z.dp.x();
     ay[rows] = -z.dp.y();
     b[rows] = z.b;  // α_o = 0: the robot takes the whole b_io
+    if (!ids.empty()) ids[rows] = -1;
     ++rows;
     note(z, offset);
   });

@@ -145,6 +145,44 @@ TEST(DenseQp2d, KktResidualOfACrowdCorner) {
   EXPECT_LE(std::abs(0.5 * (r.u - u_nom).squaredNorm() - (ref.objective + 0.5 * u_nom.squaredNorm())), 1e-9);
 }
 
+// A hint changes the path, not the optimum: random QPs solved with their
+// own final rows as the hint (the best case), with random rows, with indices
+// out of range, repeated, or rows that are not violated — each against the
+// unhinted solve and enumeration; non-finite data still gives kInvalidInput.
+TEST(DenseQp2d, HintsGiveTheSameOptimum) {
+  std::mt19937_64 rng(20261223);
+  std::uniform_int_distribution<int> pick(-3, 40);
+  int hinted = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Instance q = RandomInstance(rng, 30);
+    const int m = static_cast<int>(q.a.size());
+    std::vector<double> ax(m), ay(m);
+    for (int k = 0; k < m; ++k) ax[k] = q.a[k].x(), ay[k] = q.a[k].y();
+    const HalfPlanes rows(ax, ay, q.b);
+    const DenseQp2dResult plain = SolveDenseQp2d(q.u_nom, rows, q.box);
+    DenseQp2dHint hints[3];
+    hints[0] = DenseQp2dHint::From(plain);
+    hints[1].row[0] = pick(rng), hints[1].row[1] = pick(rng), hints[1].count = 2;
+    hints[2].row[0] = hints[2].row[1] = m > 0 ? m - 1 : 0, hints[2].count = 2;  // repeated
+    for (const DenseQp2dHint& h : hints) {
+      const DenseQp2dResult r = SolveDenseQp2d(q.u_nom, rows, q.box, h, DenseQp2dOptions{});
+      ASSERT_EQ(r.status, plain.status) << "trial " << trial;
+      if (plain.status != Status::kSolved) continue;
+      EXPECT_LE((r.u - plain.u).lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + plain.u.norm())) << "trial " << trial;
+      EXPECT_LE(r.kkt_residual, 1e-12 * (1.0 + q.u_nom.norm())) << "trial " << trial;
+      hinted += h.count > 0;
+    }
+  }
+  EXPECT_GT(hinted, 1500);  // solved QPs solved with a non-empty hint (2185 with this seed)
+  // Non-finite data behind a good hint is still refused.
+  std::vector<double> ax = {1.0, std::nan("")}, ay = {0.0, 1.0}, b = {0.5, 1.0};
+  DenseQp2dHint h;
+  h.row[0] = 0, h.count = 1;
+  const DenseQp2dResult r =
+      SolveDenseQp2d(Eigen::Vector2d(2.0, 0.0), HalfPlanes(ax, ay, b), Eigen::Vector2d(1.0, 1.0), h, {});
+  EXPECT_EQ(r.status, Status::kInvalidInput);
+}
+
 TEST(DenseQp2d, MatchesEnumerationOnRandomQps) {
   std::mt19937_64 rng(20261213);
   int feasible = 0, infeasible = 0, checked_slack = 0;

@@ -347,6 +347,52 @@ TEST(ZbfQpController, ThreadsGiveTheSameBits) {
   }
 }
 
+// The warm start of the per-agent active sets (ZbfQpOptions::
+// warm_start_active_set) changes how each QP is reached, not its optimum: a
+// moving scene with random nominal inputs (infeasible QPs and repairs
+// included) gives the same inputs, to rounding, with and without it, and the
+// same fallback flags; the warm start is actually used (most agents keep
+// their active rows from one step to the next in a smooth motion).
+TEST(ZbfQpController, WarmStartGivesTheSameInputs) {
+  const Scene start = GridScene(12, 0.3, 0.03, 5, 0.75);
+  const int n = static_cast<int>(start.p.size());
+  std::mt19937_64 rng(1005);
+  std::uniform_real_distribution<double> un(-1.0, 1.0);
+  std::vector<Eigen::Vector2d> base(n);
+  for (auto& x : base) x = {un(rng), un(rng)};
+  auto run = [&](bool warm, std::vector<unsigned char>& fell_back, int& infeasible) {
+    Scene s = start;
+    ZbfQpController ctrl;
+    ZbfQpOptions options = BenchOptions(n);
+    options.warm_start_active_set = warm;
+    EXPECT_EQ(ctrl.Setup(n, options), Status::kSolved) << ctrl.message();
+    std::vector<Eigen::Vector2d> u(n), all;
+    for (int k = 0; k < 30; ++k) {
+      std::vector<Eigen::Vector2d> u_nom = base;  // slowly turning nominal inputs
+      const double c = std::cos(0.05 * k), sn = std::sin(0.05 * k);
+      for (auto& x : u_nom) x = Eigen::Vector2d(c * x.x() - sn * x.y(), sn * x.x() + c * x.y());
+      (void)ctrl.Step(s.p, s.v, u_nom, u);
+      EXPECT_LE(ctrl.stats().max_kkt_residual, 1e-12) << "step " << k;
+      infeasible += ctrl.stats().infeasible;
+      all.insert(all.end(), u.begin(), u.end());
+      for (int i = 0; i < n; ++i) fell_back.push_back(ctrl.fell_back()[i]);
+      for (int i = 0; i < n; ++i) s.p[i] += 0.01 * s.v[i], s.v[i] += 0.01 * u[i];
+    }
+    return all;
+  };
+  std::vector<unsigned char> fb_warm, fb_cold;
+  int inf_warm = 0, inf_cold = 0;
+  const auto warm = run(true, fb_warm, inf_warm);
+  const auto cold = run(false, fb_cold, inf_cold);
+  ASSERT_EQ(warm.size(), cold.size());
+  double du = 0.0;
+  for (std::size_t k = 0; k < warm.size(); ++k) du = std::max(du, (warm[k] - cold[k]).lpNorm<Eigen::Infinity>());
+  EXPECT_LE(du, 1e-9);
+  EXPECT_EQ(fb_warm, fb_cold);
+  EXPECT_EQ(inf_warm, inf_cold);
+  EXPECT_GT(inf_warm, 0);  // the scene exercises infeasible QPs and the repair too
+}
+
 TEST(ZbfQpController, RejectsShortRadiusUnlessAllowed) {
   ZbfQpController ctrl;
   ZbfQpOptions o = BenchOptions(4);

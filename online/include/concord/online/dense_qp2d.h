@@ -105,11 +105,31 @@ DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, std::span<const Eig
                                std::span<const double> b, const Eigen::Vector2d& lower, const Eigen::Vector2d& upper,
                                const DenseQp2dOptions& options) noexcept;
 
+// Rows to try first (DenseQp2dHint::From(previous result): the rows an
+// earlier, similar QP ended with, e.g. the same agent's QP at the last
+// control step, as row indices of this QP). The answer is the same optimum
+// with or without a hint (the method adds a hinted row only while it is
+// violated, as it would add it; see dense_qp2d.cc); a good hint saves the
+// selection passes that would find those rows. Indices out of range end the
+// hint.
+struct DenseQp2dHint {
+  int row[2] = {-1, -1};
+  int count = 0;
+  std::span<const int> rows() const { return {row, static_cast<std::size_t>(count)}; }
+  static DenseQp2dHint From(const DenseQp2dResult& result);
+};
+
 // The same two problems with the rows in structure-of-arrays layout (the same
 // algorithm and the same bits as the calls above on the same rows).
 DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, const HalfPlanes& rows, const Eigen::Vector2d& box,
                                const DenseQp2dOptions& options = {}) noexcept;
 DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, const HalfPlanes& rows, const Eigen::Vector2d& lower,
                                const Eigen::Vector2d& upper, const DenseQp2dOptions& options) noexcept;
+// The structure-of-arrays calls with a hint.
+DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, const HalfPlanes& rows, const Eigen::Vector2d& box,
+                               const DenseQp2dHint& hint, const DenseQp2dOptions& options) noexcept;
+DenseQp2dResult SolveDenseQp2d(const Eigen::Vector2d& u_nom, const HalfPlanes& rows, const Eigen::Vector2d& lower,
+                               const Eigen::Vector2d& upper, const DenseQp2dHint& hint,
+                               const DenseQp2dOptions& options) noexcept;
 
 }  // namespace concord::online

@@ -136,6 +136,11 @@ struct ZbfQpOptions {
   // input is computed from the same data whichever thread runs it, so Step()
   // gives the same bits for any count. (The repair runs on the calling thread.)
   int threads = 1;
+  // Start each agent's QP (6.24) from the rows its QP ended with at the last
+  // Step() (found again by neighbour, DenseQp2dHint): the same optimum, with
+  // fewer passes over the rows when the active set persists from step to
+  // step (dense_qp2d.h). false: every QP starts from scratch.
+  bool warm_start_active_set = true;
 
   // kSolved, or kInvalidInput with *why naming the field, its value and the
   // rule (e.g. "ZbfQpOptions.gamma must be finite and > 0, got -1"): the
@@ -240,6 +245,7 @@ class ZbfQpController {
   // rows as arrays and the part's counters, merged in part order.
   struct alignas(64) Part {  // one cache line apart: the parts' counters are written by different threads
     std::vector<double> ax, ay, b;
+    std::vector<int> ids;  // row k's neighbour (−1: obstacle), for the warm start
     ZbfRowStats rows;
     double max_kkt = 0.0;
     int infeasible = 0;
@@ -249,6 +255,9 @@ class ZbfQpController {
   std::vector<Eigen::Vector2d> rows_a_;  // AgentConstraints()' rows as Vector2d
   std::vector<double> rows_b_;
   std::vector<unsigned char> fell_back_;
+  // Per agent: the neighbours whose rows its QP ended with at the last Step()
+  // (two per agent, −1 when unused), in the order the solver added them.
+  std::vector<int> warm_neighbours_;
   // Repair storage (allocated in Setup()): hop distance and group label per
   // agent, BFS queue, one group's members, local index per agent, rows,
   // multipliers and the group's nominal and repaired inputs.

@@ -142,9 +142,11 @@ class ZbfRows {
   // dense_qp2d.h's HalfPlanes); each holds at least max_agent_rows()
   // entries. Adds to `stats`. Returns the number of rows. Safe to call for
   // different agents from several threads at once (it reads the grid and
-  // writes only its arguments).
+  // writes only its arguments). With `ids` (as long as ax), row k's
+  // neighbour j goes to ids[k] (−1 for an obstacle row): the rows' identity
+  // from one step to the next, whose order may change.
   int AgentRows(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v, std::span<double> ax,
-                std::span<double> ay, std::span<double> b, ZbfRowStats& stats) const noexcept;
+                std::span<double> ay, std::span<double> b, ZbfRowStats& stats, std::span<int> ids = {}) const noexcept;
 
   // Agent i's bounds lo ≤ u_i ≤ hi (componentwise; the velocity-row rule
   // above). Inline: it runs once per agent and step.
