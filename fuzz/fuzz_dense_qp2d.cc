@@ -9,7 +9,9 @@
 //   solved  ⇒ the relaxed set is non-empty, the point is feasible, and its
 //             objective lies between the relaxed and the tightened optimum;
 //   infeasible ⇒ the tightened set is empty, and the fallback stays in the box;
-//   never invalid input, never a non-finite point.
+//   never invalid input, never a non-finite point;
+//   a hint (two more bytes: row indices, out of range allowed) changes
+//   nothing but the path: the same status, and the same point to 1e-9.
 
 #include <cmath>
 #include <vector>
@@ -46,6 +48,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const concord::online::DenseQp2dResult r = concord::online::SolveDenseQp2d(q.u_nom, q.a, q.b, q.box);
   FUZZ_CHECK(r.status != concord::Status::kInvalidInput, "valid data");
   FUZZ_CHECK(r.u.allFinite(), "a finite point");
+  {
+    std::vector<double> ax, ay;
+    for (const Eigen::Vector2d& a : q.a) ax.push_back(a.x()), ay.push_back(a.y());
+    concord::online::DenseQp2dHint hint;
+    hint.count = 2;
+    for (int h = 0; h < 2; ++h) hint.row[h] = static_cast<int>(std::lround((m + 2) * in.Unit())) - 1;
+    const concord::online::DenseQp2dResult rh = concord::online::SolveDenseQp2d(
+        q.u_nom, concord::online::HalfPlanes(ax, ay, q.b), q.box, hint, concord::online::DenseQp2dOptions{});
+    FUZZ_CHECK(rh.status == r.status, "a hint keeps the status");
+    if (r.status == concord::Status::kSolved)
+      FUZZ_CHECK((rh.u - r.u).lpNorm<Eigen::Infinity>() <= 1e-9 * (1.0 + q.u_nom.norm()), "a hint keeps the point");
+  }
   constexpr double kShift = 1e-9;
   const auto loose = concord::testing::EnumerateQp2d(q, kShift, 1e-12);
   const auto tight = concord::testing::EnumerateQp2d(q, -kShift, 1e-12);
