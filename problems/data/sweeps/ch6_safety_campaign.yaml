@@ -11,8 +11,8 @@
 #
 # CHOICE: a horizon of 15 s — 87 % of the robots are within the goal
 # tolerance (0.1 m) by then — and the cost: the cases' run times add up to
-# 448 s on the 2-core machine that made the table (with other jobs beside
-# it): 124 s distributed, 325 s centralized (the largest, N = 497, 4.8 s).
+# 408 s on the 2-core machine that made the table (with other jobs beside
+# it): 112 s distributed, 295 s centralized (the slowest, N = 478, 3.6 s).
 # With the centralized QP on the interior point (before projection_qp.h) the
 # centralized scenes took 8834 s.
 #
