@@ -4,6 +4,7 @@
 // previous solvers in the same run (ratios and agreement). Then a sample of the same QPs
 // is exported and solved by cvxopt's solvers.qp (/usr/bin/python3,
 // bench/qp_cvxopt.py) in the same run: accuracy and time ratios.
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   std::vector<Qp> qps;
   std::vector<Eigen::Vector2d> pool_a;
   std::vector<double> pool_ax, pool_ay, pool_b;
+  std::vector<int> pool_ids;  // each row's neighbour (ZbfQpController::constraint_neighbours)
   std::vector<std::size_t> offset;
   std::vector<Eigen::Vector2d> u(n);
   int fallbacks = 0;
@@ -51,6 +53,8 @@ int main(int argc, char** argv) {
       pool_a.insert(pool_a.end(), a.begin(), a.end());
       for (const Eigen::Vector2d& r : a) pool_ax.push_back(r.x()), pool_ay.push_back(r.y());
       pool_b.insert(pool_b.end(), b.begin(), b.end());
+      const std::span<const int> ids = ctrl.constraint_neighbours();
+      pool_ids.insert(pool_ids.end(), ids.begin(), ids.end());
       qps.push_back({s.u_nom[i], {}, {}, {}, {}});
     }
     bench::Advance(s, u);
@@ -74,16 +78,38 @@ int main(int argc, char** argv) {
   // of what the controller's warm start (ZbfQpOptions::warm_start_active_set,
   // the same agent's rows at the last step) can save; bench_zbf_distributed_step
   // times the real warm start inside the step.
-  const char* names[] = {"exact 2-D solver (working set, branch-free passes, rows as arrays)",
-                         "the same, rows as Vector2d", "working set as before issue 23 (previous solver)",
-                         "Seidel, index order (the solver before that)",
-                         "[0] with its own final rows as the hint (the bound of what a hint can save)"};
-  constexpr int kSolvers = 5;
+  const char* names[] = {
+      "exact 2-D solver (working set, branch-free passes, rows as arrays)",
+      "the same, rows as Vector2d",
+      "working set as before issue 23 (previous solver)",
+      "Seidel, index order (the solver before that)",
+      "[0] with its own final rows as the hint (the bound of what a hint can save)",
+      "[0] warm-started as in the controller: the same agent's rows at the last step, found by neighbour"};
+  constexpr int kSolvers = 6;
   std::vector<online::DenseQp2dHint> oracle(qps.size());
   for (std::size_t k = 0; k < qps.size(); ++k)
     oracle[k] = online::DenseQp2dHint::From(
         online::SolveDenseQp2d(qps[k].u_nom, online::HalfPlanes(qps[k].ax, qps[k].ay, qps[k].b),
                                Eigen::Vector2d(1.0, 1.0), online::DenseQp2dOptions{}));
+  // [5]: per QP the neighbours of the rows the same agent's QP ended with at
+  // the previous step (its optimum is [0]'s); the lookup of those neighbours
+  // among this QP's rows is inside the timed call, as in the controller.
+  std::vector<std::array<int, 2>> last_neighbours(qps.size(), {-1, -1});
+  for (std::size_t k = static_cast<std::size_t>(n); k < qps.size(); ++k) {
+    const online::DenseQp2dHint& h = oracle[k - n];
+    for (int j = 0; j < h.count; ++j) last_neighbours[k][j] = pool_ids[offset[k - n] + h.row[j]];
+  }
+  auto warm_hint = [&](std::size_t k) {
+    online::DenseQp2dHint h;
+    const int* ids = pool_ids.data() + offset[k];
+    const int m = static_cast<int>(offset[k + 1] - offset[k]);
+    for (int j = 0; j < 2 && last_neighbours[k][j] >= 0; ++j) {
+      const int* at = std::find(ids, ids + m, last_neighbours[k][j]);
+      if (at == ids + m) break;
+      h.row[h.count++] = static_cast<int>(at - ids);
+    }
+    return h;
+  };
   auto solve = [&](int which, std::size_t k) {
     const Qp& q = qps[k];
     switch (which) {
@@ -95,8 +121,10 @@ int main(int argc, char** argv) {
         return bench::working_set_reference::SolveDenseQp2d(q.u_nom, q.a, q.b, box, opt);
       case 3:
         return bench::seidel_reference::SolveDenseQp2d(q.u_nom, q.a, q.b, box, opt);
-      default:
+      case 4:
         return online::SolveDenseQp2d(q.u_nom, online::HalfPlanes(q.ax, q.ay, q.b), box, oracle[k], opt);
+      default:
+        return online::SolveDenseQp2d(q.u_nom, online::HalfPlanes(q.ax, q.ay, q.b), box, warm_hint(k), opt);
     }
   };
   // Timing: `kSweeps` sweeps over all QPs in order (each QP once per sweep,
@@ -196,6 +224,10 @@ int main(int argc, char** argv) {
           w, mean[w] / mean[0], max_du[w], max_df[w], status_mismatch[w]);
     std::printf("\n");
   }
+  std::printf(
+      "  goal mean <= 0.2 us in sequence: from scratch [0] %.3f us (%s); as the controller solves them, warm "
+      "[5] %.3f us (%s)\n",
+      mean[0], mean[0] <= 0.2 ? "met" : "NOT met", mean[5], mean[5] <= 0.2 ? "met" : "NOT met");
   const std::vector<online::DenseQp2dResult>& current = results[0];
 
   // cvxopt on a sample of the same QPs (every k-th, 200 in all).

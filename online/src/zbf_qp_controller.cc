@@ -114,6 +114,8 @@ Status ZbfQpController::Setup(int num_agents, const ZbfQpOptions& o) {
   warm_neighbours_.assign(2 * n, -1);
   rows_a_.assign(capacity, Eigen::Vector2d::Zero());
   rows_b_.assign(capacity, 0.0);
+  rows_ids_.assign(capacity, -1);
+  rows_ids_count_ = 0;
   fell_back_.assign(n, 0);
   if (o.repair == ZbfRepair::kNeighbourhood) {
     const std::size_t ga = static_cast<std::size_t>(std::min(o.repair_max_agents, num_agents));
@@ -310,13 +312,15 @@ int ZbfQpController::AgentConstraints(int i, std::span<const Eigen::Vector2d> p,
   b = {};
   lo.setZero();
   hi.setZero();
+  rows_ids_count_ = 0;
   if (!set_up_ || !pool_ || i < 0 || i >= n_ || p.size() != static_cast<std::size_t>(n_) ||
       v.size() != static_cast<std::size_t>(n_))
     return 0;
   ZbfRowStats ignored;
   Part& part = parts_[0];
-  const int rows = rows_.AgentRows(i, p, v, part.ax, part.ay, part.b, ignored);
+  const int rows = rows_.AgentRows(i, p, v, part.ax, part.ay, part.b, ignored, rows_ids_);
   for (int k = 0; k < rows; ++k) rows_a_[k] = {part.ax[k], part.ay[k]}, rows_b_[k] = part.b[k];
+  rows_ids_count_ = static_cast<std::size_t>(rows);
   rows_.InputBounds(i, v, lo, hi);
   a = std::span<const Eigen::Vector2d>(rows_a_.data(), rows);
   b = std::span<const double>(rows_b_.data(), rows);

@@ -393,6 +393,36 @@ TEST(ZbfQpController, WarmStartGivesTheSameInputs) {
   EXPECT_GT(inf_warm, 0);  // the scene exercises infeasible QPs and the repair too
 }
 
+// constraint_neighbours() names each row's neighbour: a pair row of agent i
+// and neighbour j has the normal −Δp_ij = p_j − p_i (6.24), exactly.
+TEST(ZbfQpController, ConstraintNeighboursNameEachRow) {
+  const Scene s = GridScene(6, 0.3, 0.03, 9, 0.75);
+  const int n = static_cast<int>(s.p.size());
+  ZbfQpController ctrl;
+  ASSERT_EQ(ctrl.Setup(n, BenchOptions(n)), Status::kSolved);
+  std::vector<Eigen::Vector2d> u(n);
+  (void)ctrl.Step(s.p, s.v, s.u_nom, u);
+  int rows_checked = 0;
+  for (int i = 0; i < n; ++i) {
+    std::span<const Eigen::Vector2d> a;
+    std::span<const double> b;
+    const int m = ctrl.AgentConstraints(i, s.p, s.v, a, b);
+    const std::span<const int> ids = ctrl.constraint_neighbours();
+    ASSERT_EQ(static_cast<int>(ids.size()), m);
+    for (int k = 0; k < m; ++k) {
+      ASSERT_GE(ids[k], 0);  // no obstacles in this scene
+      ASSERT_NE(ids[k], i);
+      EXPECT_EQ(a[k], Eigen::Vector2d(s.p[ids[k]] - s.p[i])) << "agent " << i << " row " << k;
+      ++rows_checked;
+    }
+  }
+  EXPECT_GT(rows_checked, 4 * n);
+  std::span<const Eigen::Vector2d> a;
+  std::span<const double> b;
+  EXPECT_EQ(ctrl.AgentConstraints(-1, s.p, s.v, a, b), 0);
+  EXPECT_TRUE(ctrl.constraint_neighbours().empty());
+}
+
 TEST(ZbfQpController, RejectsShortRadiusUnlessAllowed) {
   ZbfQpController ctrl;
   ZbfQpOptions o = BenchOptions(4);

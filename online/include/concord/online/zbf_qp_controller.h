@@ -207,6 +207,9 @@ class ZbfQpController {
   // is out of range).
   int AgentConstraints(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
                        std::span<const Eigen::Vector2d>& a, std::span<const double>& b) noexcept;
+  // The neighbour of each row of the last AgentConstraints() call (−1 for an
+  // obstacle row): how the warm start finds a row again at the next step.
+  std::span<const int> constraint_neighbours() const { return {rows_ids_.data(), rows_ids_count_}; }
   int AgentConstraints(int i, std::span<const Eigen::Vector2d> p, std::span<const Eigen::Vector2d> v,
                        std::span<const Eigen::Vector2d>& a, std::span<const double>& b, Eigen::Vector2d& lo,
                        Eigen::Vector2d& hi) noexcept;
@@ -254,6 +257,8 @@ class ZbfQpController {
   std::unique_ptr<internal::WorkerPool> pool_;
   std::vector<Eigen::Vector2d> rows_a_;  // AgentConstraints()' rows as Vector2d
   std::vector<double> rows_b_;
+  std::vector<int> rows_ids_;
+  std::size_t rows_ids_count_ = 0;
   std::vector<unsigned char> fell_back_;
   // Per agent: the neighbours whose rows its QP ended with at the last Step()
   // (two per agent, −1 when unused), in the order the solver added them.
