@@ -201,10 +201,15 @@ ProjectionQpResult ProjectionQpSolver::Solve(const SparseQpProblem& pr, const Sp
   // indicator: the multiplier outweighs the slack, |y_r|·‖a_r‖²_{D⁻¹} >
   // slack_r (both in the units of the row), which separates active from
   // inactive rows long before the multipliers of the inactive ones vanish.
-  Eigen::VectorXd row_norm2 = Eigen::VectorXd::Zero(m);
-  for (int r = 0; r < m; ++r)
-    for (RowMajorSparse::InnerIterator it(A, r); it; ++it) row_norm2[r] += it.value() * it.value() * dinv[it.col()];
+  // The row norms are formed on the first crossover only: a warm start that
+  // settles (the common case along a trajectory) never needs them.
+  Eigen::VectorXd row_norm2;
   auto hold_by_indicator = [&](const Eigen::VectorXd& xx, const Eigen::VectorXd& yy) {
+    if (row_norm2.size() != m) {
+      row_norm2 = Eigen::VectorXd::Zero(m);
+      for (int r = 0; r < m; ++r)
+        for (RowMajorSparse::InnerIterator it(A, r); it; ++it) row_norm2[r] += it.value() * it.value() * dinv[it.col()];
+    }
     const Eigen::VectorXd axx = A * xx;
     for (int r = 0; r < m; ++r) {
       state[r] = base[r];
